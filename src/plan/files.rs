@@ -51,6 +51,7 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
         "iterations": plan.iterations,
         "solve_time_s": plan.solve_time_s,
         "coefficients": plan.coefficients,
+        "start_coefficients": plan.start_coefficients,
         "frames": frames,
         "constraints": constraints,
         "niosh": niosh_json_value(plan),
@@ -58,6 +59,7 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
             "t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m", "strength": "N m",
             "com": "m", "cop_x": "m", "container": "m, m, rad", "objective": "s",
             "coefficients": "rad, of theta(s) = sum a_i s^i with s = t / duration_s",
+            "start_coefficients": "rad, as coefficients: the SQP's starting guess",
         },
     }))
 }

@@ -145,6 +145,10 @@ pub struct Plan {
     /// The motion's free parameters [rad] (see [`crate::plan::motion`]); empty for a plan that
     /// failed before its solve.
     pub parameters: Vec<f64>,
+    /// The starting guess the returned SQP solve began from, as [`Plan::coefficients`] [rad]:
+    /// other solvers can start from the same point. NaN for the DP solver, whose start is a
+    /// table of postures, and for a plan that failed before its solve.
+    pub start_coefficients: [[f64; MONOMIAL_COUNT]; JOINT_COUNT],
 }
 
 impl Plan {
@@ -225,6 +229,7 @@ fn failed_plan(
         frames: Vec::new(),
         constraints: Vec::new(),
         parameters: Vec::new(),
+        start_coefficients: [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
     }
 }
 
@@ -402,16 +407,16 @@ pub(crate) fn plan_task_with_dp(
         SolverKind::Sqp => None,
         SolverKind::Dp => Some(solve_dp(&problem, &guesses, &key_frames, &options.dp)?),
     };
-    let (result, sqp_iterations) = match &dp_run {
-        Some(dp) => (dp.to_sqp_result(), None),
+    let (result, start, sqp_iterations) = match &dp_run {
+        Some(dp) => (dp.to_sqp_result(), None, None),
         None => {
             // Geometry first, then the whole problem, from each guess in turn.
             let kinematic = problem_with(ProblemSettings {
                 phase: Phase::Kinematic,
                 ..options.problem.clone()
             });
-            let (r, total) = solve_two_phase(&problem, &kinematic, &guesses, &options.sqp)?;
-            (r, Some(total))
+            let (r, g, total) = solve_two_phase(&problem, &kinematic, &guesses, &options.sqp)?;
+            (r, Some(g), Some(total))
         }
     };
     let rows = problem.rows();
@@ -483,6 +488,11 @@ pub(crate) fn plan_task_with_dp(
         frames: problem.frames(&result.x),
         constraints,
         parameters: result.x.clone(),
+        start_coefficients: match start {
+            Some(g) => Motion::new(basis, initial, final_, guesses[g].clone())?
+                .monomial_coefficients(),
+            None => [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
+        },
     };
     *dp_out = dp_run;
     Ok(plan)

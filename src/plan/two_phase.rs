@@ -17,17 +17,18 @@ pub fn better(a: &SqpResult, b: &SqpResult) -> bool {
     }
 }
 
-/// Solves `full` from each of `guesses` through `kinematic` first; returns the best outcome and
-/// the total number of SQP iterations spent. `guesses` must not be empty.
+/// Solves `full` from each of `guesses` through `kinematic` first; returns the best outcome, the
+/// index of the guess it started from and the total number of SQP iterations spent. `guesses`
+/// must not be empty.
 pub fn solve_two_phase(
     full: &LiftProblem,
     kinematic: &LiftProblem,
     guesses: &[Vec<f64>],
     settings: &SqpSettings,
-) -> Result<(SqpResult, usize)> {
-    let mut best: Option<SqpResult> = None;
+) -> Result<(SqpResult, usize, usize)> {
+    let mut best: Option<(SqpResult, usize)> = None;
     let mut iterations = 0;
-    for x0 in guesses {
+    for (g, x0) in guesses.iter().enumerate() {
         let path = solve_sqp(kinematic, x0, settings)?;
         iterations += path.iterations;
         // A kinematic solve that failed still leaves a better-shaped start than the raw guess
@@ -40,12 +41,13 @@ pub fn solve_two_phase(
         let r = solve_sqp(full, &start, settings)?;
         iterations += r.iterations;
         let solved = r.status == SqpStatus::Solved;
-        if best.as_ref().is_none_or(|b| better(&r, b)) {
-            best = Some(r);
+        if best.as_ref().is_none_or(|(b, _)| better(&r, b)) {
+            best = Some((r, g));
         }
         if solved {
             break;
         }
     }
-    Ok((best.expect("at least one starting guess"), iterations))
+    let (r, g) = best.expect("at least one starting guess");
+    Ok((r, g, iterations))
 }

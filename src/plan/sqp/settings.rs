@@ -44,7 +44,7 @@ impl Default for SqpSettings {
             armijo: 1e-4,
             min_line_step: 1e-10,
             active_threshold: 0.25,
-            verbose: false,
+            verbose: std::env::var_os("LIFTSIM_SQP_VERBOSE").is_some(),
         }
     }
 }
