@@ -63,7 +63,7 @@ fn lifting_problem_gradients_agree_with_finite_differences() {
         );
         for r in 0..e.constraints.len() {
             let gc = (ep.constraints[r] - em.constraints[r]) / (2.0 * h);
-            let exact = e.jacobian[r][i];
+            let exact = e.jacobian_row(r)[i];
             assert!(
                 (gc - exact).abs() <= 1e-5 * (1.0 + gc.abs()),
                 "{}, parameter {i}: fd {gc} exact {exact}",

@@ -29,6 +29,13 @@ pub trait Real:
     fn exp(self) -> Self;
     /// Natural logarithm (of a positive number).
     fn ln(self) -> Self;
+    /// A number with value `v` and derivatives `d` (numbers without derivatives ignore `d`).
+    fn with_derivatives(v: f64, d: &[f64]) -> Self;
+    /// The derivatives (empty for numbers without them).
+    fn derivatives(&self) -> &[f64];
+    /// `f(x_1, ..., x_k)` from its value `v` and its partial derivatives by each argument,
+    /// `partials = [(df/dx_i, x_i)]`: the chain rule, for functions evaluated outside `Real`.
+    fn chained(v: f64, partials: &[(f64, Self)]) -> Self;
     /// The larger of two numbers (derivative of the larger one).
     fn max(self, o: Self) -> Self {
         if self >= o {
@@ -76,6 +83,15 @@ impl Real for f64 {
     }
     fn ln(self) -> Self {
         f64::ln(self)
+    }
+    fn with_derivatives(v: f64, _d: &[f64]) -> Self {
+        v
+    }
+    fn derivatives(&self) -> &[f64] {
+        &[]
+    }
+    fn chained(v: f64, _partials: &[(f64, Self)]) -> Self {
+        v
     }
 }
 
@@ -211,6 +227,26 @@ impl<const N: usize> Real for Dual<N> {
             v: self.v.ln(),
             d: self.d.map(|x| x * k),
         }
+    }
+    fn with_derivatives(v: f64, d: &[f64]) -> Self {
+        let mut out = Dual { v, d: [0.0; N] };
+        let n = d.len().min(N);
+        out.d[..n].copy_from_slice(&d[..n]);
+        out
+    }
+    fn derivatives(&self) -> &[f64] {
+        &self.d
+    }
+    fn chained(v: f64, partials: &[(f64, Self)]) -> Self {
+        let mut out = Dual { v, d: [0.0; N] };
+        for (k, x) in partials {
+            if *k != 0.0 {
+                for i in 0..N {
+                    out.d[i] += k * x.d[i];
+                }
+            }
+        }
+        out
     }
 }
 

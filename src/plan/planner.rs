@@ -385,27 +385,55 @@ pub(crate) fn plan_task_with_dp(
     let problem = problem_with(options.problem.clone());
     // Starting guesses: motions through via postures that carry the box around the table's
     // front edge (a local method cannot find its way around it from a path that cuts through
-    // it), then the plain blend of the two postures.
-    let mut guesses = Vec::new();
-    let mut key_frames = Vec::new();
-    for path in via_paths(task, options.problem.clearance_m) {
-        let mut via = Vec::new();
-        for v in path {
-            match predict_posture(&goal_at(v.centre_m, crate::task::Style::Free)) {
-                Ok(p) if p.status == SqpStatus::Solved => via.push((p.q, v.t_s)),
-                _ => {}
+    // it), then the plain blend of the two postures. A guess is made only when the solver
+    // asks for it (the first usually solves), and each via posture is predicted once (the
+    // paths share points).
+    let paths = via_paths(task, options.problem.clearance_m);
+    let mut memo: Vec<((f64, f64), Option<[f64; JOINT_COUNT]>)> = Vec::new();
+    let mut via_posture = |centre: (f64, f64)| {
+        if let Some((_, q)) = memo.iter().find(|(c, _)| *c == centre) {
+            return Ok(*q);
+        }
+        let p = predict_posture(&goal_at(centre, crate::task::Style::Free))?;
+        let q = (p.status == SqpStatus::Solved).then_some(p.q);
+        memo.push((centre, q));
+        Result::Ok(q)
+    };
+    let mut next_path = 0;
+    let mut blend_made = false;
+    let mut next_guess = || -> Result<Option<(Vec<f64>, Vec<([f64; JOINT_COUNT], f64)>)>> {
+        while next_path < paths.len() {
+            let points = &paths[next_path];
+            next_path += 1;
+            let mut via = Vec::new();
+            for v in points.iter() {
+                if let Some(q) = via_posture(v.centre_m)? {
+                    via.push((q, v.t_s));
+                }
+            }
+            if !via.is_empty() {
+                return Ok(Some((motion_through(&basis, &initial, &final_, &via), via)));
             }
         }
-        if !via.is_empty() {
-            guesses.push(motion_through(&basis, &initial, &final_, &via));
-            key_frames.push(via);
+        if blend_made {
+            return Ok(None);
         }
-    }
-    guesses.push(vec![0.0; basis.param_count()]);
-    // The DP solver replaces the SQP loop: it starts from the same guesses.
+        blend_made = true;
+        Ok(Some((vec![0.0; basis.param_count()], Vec::new())))
+    };
+    // The DP solver replaces the SQP loop: it starts from every guess.
     let dp_run = match options.solver {
         SolverKind::Sqp => None,
-        SolverKind::Dp => Some(solve_dp(&problem, &guesses, &key_frames, &options.dp)?),
+        SolverKind::Dp => {
+            let (mut guesses, mut key_frames) = (Vec::new(), Vec::new());
+            while let Some((x, via)) = next_guess()? {
+                guesses.push(x);
+                if !via.is_empty() {
+                    key_frames.push(via);
+                }
+            }
+            Some(solve_dp(&problem, &guesses, &key_frames, &options.dp)?)
+        }
     };
     let (result, start, sqp_iterations) = match &dp_run {
         Some(dp) => (dp.to_sqp_result(), None, None),
@@ -415,8 +443,9 @@ pub(crate) fn plan_task_with_dp(
                 phase: Phase::Kinematic,
                 ..options.problem.clone()
             });
-            let (r, g, total) = solve_two_phase(&problem, &kinematic, &guesses, &options.sqp)?;
-            (r, Some(g), Some(total))
+            let mut guess = || Ok(next_guess()?.map(|(x, _)| x));
+            let (r, x0, total) = solve_two_phase(&problem, &kinematic, &mut guess, &options.sqp)?;
+            (r, Some(x0), Some(total))
         }
     };
     let rows = problem.rows();
@@ -489,8 +518,7 @@ pub(crate) fn plan_task_with_dp(
         constraints,
         parameters: result.x.clone(),
         start_coefficients: match start {
-            Some(g) => Motion::new(basis, initial, final_, guesses[g].clone())?
-                .monomial_coefficients(),
+            Some(x0) => Motion::new(basis, initial, final_, x0)?.monomial_coefficients(),
             None => [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
         },
     };

@@ -73,6 +73,7 @@ impl PostureGoal<'_> {
         let zero = [P::constant(0.0); JOINT_COUNT];
         let (d, chain) = dynamics(self.model, Some(&self.load), &q, &zero, &zero, GRAVITY_M_S2);
         let mut obj = P::constant(0.0);
+        let mut residuals: Vec<P> = Vec::with_capacity(2 * JOINT_COUNT);
         for j in 0..JOINT_COUNT {
             let tau = d.tau[j];
             let (s, ds_dq, _, ds_dtau) =
@@ -83,7 +84,9 @@ impl PostureGoal<'_> {
                 sd.d[i] = ds_dtau * tau.d[i] + if i == j { ds_dq } else { 0.0 };
             }
             let r = tau / sd;
-            obj += r * r + (q[j] * q[j]).scale(NEUTRAL_WEIGHT);
+            let neutral = q[j].scale(NEUTRAL_WEIGHT.sqrt());
+            obj += r * r + neutral * neutral;
+            residuals.extend([r, neutral]);
         }
         let mut c: Vec<P> = Vec::new();
         let mut n: Vec<String> = Vec::new();
@@ -185,7 +188,8 @@ impl PostureGoal<'_> {
             objective: obj.v,
             constraints: c.iter().map(|v| v.v).collect(),
             objective_gradient: obj.d.to_vec(),
-            jacobian: c.iter().map(|v| v.d.to_vec()).collect(),
+            jacobian: c.iter().flat_map(|v| v.d).collect(),
+            residual_jacobian: residuals.iter().flat_map(|v| v.d).collect(),
         }
     }
 }
@@ -228,43 +232,57 @@ const GUESSES: [[f64; JOINT_COUNT]; 3] = [
     [0.25, 0.8, 1.0, 0.6, 0.6],
 ];
 
-/// Predicts a posture for `goal`.
-pub fn predict_posture(goal: &PostureGoal) -> Result<PredictedPosture> {
+/// Whether `a` is a better prediction than `b` for `goal`: solved beats unsolved, then the
+/// smaller effort, or between unsolved ones the smaller violation.
+fn better(
+    goal: &PostureGoal,
+    a: &PredictedPosture,
+    a_violation: f64,
+    b: &PredictedPosture,
+) -> bool {
+    match (a.status == SqpStatus::Solved, b.status == SqpStatus::Solved) {
+        (true, false) => true,
+        (true, true) => a.effort < b.effort,
+        (false, false) => {
+            a_violation
+                < goal
+                    .eval(&b.q, None)
+                    .constraints
+                    .iter()
+                    .copied()
+                    .fold(f64::NEG_INFINITY, f64::max)
+        }
+        (false, true) => false,
+    }
+}
+
+fn solve_from(goal: &PostureGoal, start: &[f64; JOINT_COUNT]) -> Result<(PredictedPosture, f64)> {
     let settings = SqpSettings {
         max_iterations: 150,
         max_step: 0.3,
         ..SqpSettings::default()
     };
+    let r = solve_sqp(goal, start, &settings)?;
+    let violation = r.max_constraint();
+    Ok((
+        PredictedPosture {
+            q: std::array::from_fn(|j| r.x[j]),
+            status: r.status,
+            effort: r.objective,
+        },
+        violation,
+    ))
+}
+
+/// Predicts a posture for `goal`: the best of the solves from each of [`GUESSES`].
+pub fn predict_posture(goal: &PostureGoal) -> Result<PredictedPosture> {
     let mut best: Option<PredictedPosture> = None;
     for g in GUESSES {
-        let r = solve_sqp(goal, &g, &settings)?;
-        let q: [f64; JOINT_COUNT] = std::array::from_fn(|j| r.x[j]);
-        let cand = PredictedPosture {
-            q,
-            status: r.status.clone(),
-            effort: r.objective,
-        };
-        let better = match &best {
-            None => true,
-            Some(b) => match (
-                cand.status == SqpStatus::Solved,
-                b.status == SqpStatus::Solved,
-            ) {
-                (true, false) => true,
-                (true, true) => cand.effort < b.effort,
-                (false, false) => {
-                    r.max_constraint()
-                        < goal
-                            .eval(&b.q, None)
-                            .constraints
-                            .iter()
-                            .copied()
-                            .fold(f64::NEG_INFINITY, f64::max)
-                }
-                (false, true) => false,
-            },
-        };
-        if better {
+        let (cand, violation) = solve_from(goal, &g)?;
+        if best
+            .as_ref()
+            .is_none_or(|b| better(goal, &cand, violation, b))
+        {
             best = Some(cand);
         }
     }

@@ -18,7 +18,7 @@ use crate::plan::collision::{
     outline_points, signed_distance_to_box, signed_distance_to_slab, slab_deficit, BodyShape, Slab,
 };
 use crate::plan::limits::JointLimits;
-use crate::plan::motion::{frame_times, MotionBasis, MAX_PARAMS_PER_JOINT};
+use crate::plan::motion::{frame_times, BasisValues, MotionBasis, MAX_PARAMS_PER_JOINT};
 use crate::plan::sqp::{Evaluation, NonlinearProgram};
 use crate::task::Container;
 
@@ -148,6 +148,8 @@ pub struct LiftProblem<'a> {
     settings: ProblemSettings,
     times: Vec<f64>,
     weights: Vec<f64>,
+    /// The basis and its derivatives at each frame time.
+    basis_values: Vec<BasisValues>,
     rows: Vec<RowInfo>,
     body_points: Vec<(usize, crate::body::Planar, f64, &'static str)>,
     obstacles: Vec<BodyShape>,
@@ -182,33 +184,34 @@ pub struct FrameValues {
 
 struct Sink<'s> {
     values: Vec<f64>,
-    jac: Vec<Vec<f64>>,
-    grad: bool,
+    /// Row-major constraint Jacobian (filled only from numbers with derivatives).
+    jac: Vec<f64>,
     n: usize,
     info: Option<&'s mut Vec<RowInfo>>,
 }
 
 impl Sink<'_> {
     #[allow(clippy::too_many_arguments)]
-    fn push(
+    fn push<T: Real>(
         &mut self,
         family: &dyn Fn() -> String,
         frame: usize,
         t: f64,
-        value: D,
+        value: T,
         limit: f64,
         upper: bool,
         scale: f64,
         unit: &'static str,
     ) {
         let c = if upper {
-            (value - D::constant(limit)).scale(1.0 / scale)
+            (value - T::constant(limit)).scale(1.0 / scale)
         } else {
-            (D::constant(limit) - value).scale(1.0 / scale)
+            (T::constant(limit) - value).scale(1.0 / scale)
         };
-        self.values.push(c.v);
-        if self.grad {
-            self.jac.push(c.d[..self.n].to_vec());
+        self.values.push(c.value());
+        let d = c.derivatives();
+        if !d.is_empty() {
+            self.jac.extend_from_slice(&d[..self.n]);
         }
         if let Some(info) = self.info.as_deref_mut() {
             info.push(RowInfo {
@@ -294,6 +297,7 @@ impl<'a> LiftProblem<'a> {
             })
             .collect();
         let obstacles = container_obstacles(model);
+        let basis_values = times.iter().map(|&t| basis.basis_at(t)).collect();
         let mut p = LiftProblem {
             model,
             load,
@@ -307,6 +311,7 @@ impl<'a> LiftProblem<'a> {
             settings,
             times,
             weights,
+            basis_values,
             rows: Vec::new(),
             body_points: body_clearance_points(model),
             foot_clearance_m: [
@@ -317,7 +322,7 @@ impl<'a> LiftProblem<'a> {
         };
         let mut rows = Vec::new();
         let x0 = vec![0.0; p.basis.param_count()];
-        p.run(&x0, false, Some(&mut rows));
+        p.run::<f64>(&x0, Some(&mut rows));
         p.rows = rows;
         p
     }
@@ -353,87 +358,103 @@ impl<'a> LiftProblem<'a> {
         per
     }
 
-    fn seeded(&self, x: &[f64], t: f64) -> [[D; JOINT_COUNT]; 4] {
-        let bv = self.basis.basis_at(t);
+    /// Angles, velocities, accelerations and jerks at frame `k`, seeded (for numbers with
+    /// derivatives) with their sensitivities to the parameters.
+    fn seeded<T: Real>(&self, x: &[f64], k: usize) -> [[T; JOINT_COUNT]; 4] {
+        let bv = &self.basis_values[k];
         let npj = self.basis.params_per_joint();
-        let mut out = [[D::constant(0.0); JOINT_COUNT]; 4];
+        let mut out = [[T::constant(0.0); JOINT_COUNT]; 4];
+        let mut d = [0.0; MAX_PARAMS];
         for j in 0..JOINT_COUNT {
-            let params = &x[self.basis.param_index(j, 0)..self.basis.param_index(j, 0) + npj];
-            let s = bv.joint(self.initial[j], self.final_[j], params).as_array();
+            let first = self.basis.param_index(j, 0);
+            let s = bv
+                .joint(self.initial[j], self.final_[j], &x[first..first + npj])
+                .as_array();
             for n in 0..4 {
-                let mut d = D::constant(s[n]);
+                d.fill(0.0);
                 for k in 0..npj {
-                    d.d[self.basis.param_index(j, k)] = bv.phi[n][k];
+                    d[self.basis.param_index(j, k)] = bv.phi[n][k];
                 }
-                out[n][j] = d;
+                out[n][j] = T::with_derivatives(s[n], &d);
             }
         }
         out
     }
 
-    fn strength_dual(&self, j: usize, q: D, qd: D, tau: D) -> D {
-        let (s, ds_dq, ds_dw, ds_dtau) =
-            self.strength
-                .strength_with_gradient(JointId::ALL[j], q.v, qd.v, tau.v);
-        let mut out = D::constant(s);
-        for i in 0..MAX_PARAMS {
-            out.d[i] = ds_dq * q.d[i] + ds_dw * qd.d[i] + ds_dtau * tau.d[i];
-        }
-        out
+    fn strength_of<T: Real>(&self, j: usize, q: T, qd: T, tau: T) -> T {
+        let (s, ds_dq, ds_dw, ds_dtau) = self.strength.strength_with_gradient(
+            JointId::ALL[j],
+            q.value(),
+            qd.value(),
+            tau.value(),
+        );
+        T::chained(s, &[(ds_dq, q), (ds_dw, qd), (ds_dtau, tau)])
     }
 
     /// Values of every frame at `x` (no derivatives).
     pub fn frames(&self, x: &[f64]) -> Vec<FrameValues> {
         self.times
             .iter()
-            .map(|&t| {
-                let [q, qd, qdd, _] = self.seeded(x, t);
+            .enumerate()
+            .map(|(k, &t)| {
+                let [q, qd, qdd, _] = self.seeded::<f64>(x, k);
                 let (dynm, chain) =
                     dynamics(self.model, Some(&self.load), &q, &qd, &qdd, GRAVITY_M_S2);
                 let strength: [f64; JOINT_COUNT] =
-                    std::array::from_fn(|j| self.strength_dual(j, q[j], qd[j], dynm.tau[j]).v);
+                    std::array::from_fn(|j| self.strength_of(j, q[j], qd[j], dynm.tau[j]));
                 let com = chain.centre_of_mass(self.model, Some(&self.load));
                 let (c, pitch) = chain.container_pose(&self.load);
                 FrameValues {
                     t_s: t,
-                    q: q.map(|v| v.v),
-                    qd: qd.map(|v| v.v),
-                    qdd: qdd.map(|v| v.v),
-                    tau: dynm.tau.map(|v| v.v),
+                    q,
+                    qd,
+                    qdd,
+                    tau: dynm.tau,
                     strength,
-                    com: [com.x.v, com.z.v],
-                    cop_x: dynm.cop_x().v,
-                    container: [c.x.v, c.z.v, pitch.v],
+                    com: [com.x, com.z],
+                    cop_x: dynm.cop_x(),
+                    container: [c.x, c.z, pitch],
                 }
             })
             .collect()
     }
 
-    fn run(&self, x: &[f64], grad: bool, info: Option<&mut Vec<RowInfo>>) -> Evaluation {
+    /// Evaluates at `x` in the number type `T`: with derivatives for [`D`], values only for
+    /// `f64` (a line search needs no more, at a twentieth of the cost).
+    fn run<T: Real>(&self, x: &[f64], info: Option<&mut Vec<RowInfo>>) -> Evaluation {
         let n = self.basis.param_count();
         let mut sink = Sink {
-            values: Vec::new(),
+            values: Vec::with_capacity(self.rows.len()),
             jac: Vec::new(),
-            grad,
             n,
             info,
         };
-        let mut objective = D::constant(0.0);
-        for (k, &t) in self.times.iter().enumerate() {
-            let state = self.seeded(x, t);
-            objective += self
-                .frame_terms(&mut sink, k, t, state)
-                .scale(self.weights[k]);
+        let mut objective = T::constant(0.0);
+        let mut residual_jacobian = Vec::new();
+        for k in 0..self.times.len() {
+            let state = self.seeded::<T>(x, k);
+            let residuals = self.frame_terms(&mut sink, k, self.times[k], state);
+            let root_w = self.weights[k].sqrt();
+            for r in residuals {
+                let r = r.scale(root_w);
+                objective += r * r;
+                let d = r.derivatives();
+                if !d.is_empty() {
+                    residual_jacobian.extend_from_slice(&d[..n]);
+                }
+            }
         }
+        let d = objective.derivatives();
         Evaluation {
-            objective: objective.v,
+            objective: objective.value(),
             constraints: sink.values,
-            objective_gradient: if grad {
-                objective.d[..n].to_vec()
-            } else {
+            objective_gradient: if d.is_empty() {
                 Vec::new()
+            } else {
+                d[..n].to_vec()
             },
             jacobian: sink.jac,
+            residual_jacobian,
         }
     }
 
@@ -445,13 +466,11 @@ impl<'a> LiftProblem<'a> {
         let mut sink = Sink {
             values: Vec::new(),
             jac: Vec::new(),
-            grad: false,
             n: 0,
             info: None,
         };
-        let seeded = state.map(|a| a.map(D::constant));
-        let rate = self.frame_terms(&mut sink, k, t, seeded);
-        (rate.v, sink.values)
+        let residuals = self.frame_terms(&mut sink, k, t, state);
+        (residuals.iter().map(|r| r * r).sum(), sink.values)
     }
 
     /// Index of frame `k`'s first row in [`LiftProblem::rows`] and the number of rows a frame has.
@@ -460,10 +479,18 @@ impl<'a> LiftProblem<'a> {
         (k * per, per)
     }
 
-    /// Pushes frame `k`'s constraint rows into `sink` and returns its objective rate.
-    fn frame_terms(&self, sink: &mut Sink, k: usize, t: f64, state: [[D; JOINT_COUNT]; 4]) -> D {
+    /// Pushes frame `k`'s constraint rows into `sink` and returns the residuals whose squares
+    /// sum to its objective rate: each joint's utilisation ratio tau_j / S_j (or, in the
+    /// kinematic phase, its acceleration over the bound).
+    fn frame_terms<T: Real>(
+        &self,
+        sink: &mut Sink,
+        k: usize,
+        t: f64,
+        state: [[T; JOINT_COUNT]; 4],
+    ) -> [T; JOINT_COUNT] {
         let [q, qd, qdd, qddd] = state;
-        let mut rate = D::constant(0.0);
+        let mut residuals = [T::constant(0.0); JOINT_COUNT];
         let st = &self.settings;
         let foot = &self.model.foot;
         let (hw, hh) = (0.5 * self.container.width_m, 0.5 * self.container.height_m);
@@ -504,15 +531,14 @@ impl<'a> LiftProblem<'a> {
         let (dynm, chain) = dynamics(self.model, Some(&self.load), &q, &qd, &qdd, GRAVITY_M_S2);
         if st.phase == Phase::Kinematic {
             for j in 0..JOINT_COUNT {
-                let a = qdd[j].scale(1.0 / self.limits[j].acceleration_rad_s2);
-                rate += a * a;
+                residuals[j] = qdd[j].scale(1.0 / self.limits[j].acceleration_rad_s2);
             }
         } else {
             for j in 0..JOINT_COUNT {
                 let name = JointId::ALL[j].name();
-                let s = self.strength_dual(j, q[j], qd[j], dynm.tau[j]);
+                let s = self.strength_of(j, q[j], qd[j], dynm.tau[j]);
                 let r = dynm.tau[j] / s;
-                rate += r * r;
+                residuals[j] = r;
                 sink.push(
                     &|| format!("strength.{name}.flexion"),
                     k,
@@ -683,7 +709,7 @@ impl<'a> LiftProblem<'a> {
                 );
             }
         }
-        rate
+        residuals
     }
 }
 
@@ -697,7 +723,11 @@ impl NonlinearProgram for LiftProblem<'_> {
     }
 
     fn evaluate(&self, x: &[f64], with_gradients: bool) -> Evaluation {
-        self.run(x, with_gradients, None)
+        if with_gradients {
+            self.run::<D>(x, None)
+        } else {
+            self.run::<f64>(x, None)
+        }
     }
 
     fn constraint_name(&self, i: usize) -> String {

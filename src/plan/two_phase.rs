@@ -17,19 +17,20 @@ pub fn better(a: &SqpResult, b: &SqpResult) -> bool {
     }
 }
 
-/// Solves `full` from each of `guesses` through `kinematic` first; returns the best outcome, the
-/// index of the guess it started from and the total number of SQP iterations spent. `guesses`
-/// must not be empty.
+/// Solves `full` from each guess that `next_guess` makes, in turn, through `kinematic` first,
+/// until one solves; guesses are made only as they are needed (each costs posture
+/// predictions). Returns the best outcome, the guess it started from and the total number of
+/// SQP iterations spent. `next_guess` must make at least one guess.
 pub fn solve_two_phase(
     full: &LiftProblem,
     kinematic: &LiftProblem,
-    guesses: &[Vec<f64>],
+    next_guess: &mut dyn FnMut() -> Result<Option<Vec<f64>>>,
     settings: &SqpSettings,
-) -> Result<(SqpResult, usize, usize)> {
-    let mut best: Option<(SqpResult, usize)> = None;
+) -> Result<(SqpResult, Vec<f64>, usize)> {
+    let mut best: Option<(SqpResult, Vec<f64>)> = None;
     let mut iterations = 0;
-    for (g, x0) in guesses.iter().enumerate() {
-        let path = solve_sqp(kinematic, x0, settings)?;
+    while let Some(x0) = next_guess()? {
+        let path = solve_sqp(kinematic, &x0, settings)?;
         iterations += path.iterations;
         // A kinematic solve that failed still leaves a better-shaped start than the raw guess
         // when it reduced the geometric violation; otherwise start from the guess itself.
@@ -42,12 +43,12 @@ pub fn solve_two_phase(
         iterations += r.iterations;
         let solved = r.status == SqpStatus::Solved;
         if best.as_ref().is_none_or(|(b, _)| better(&r, b)) {
-            best = Some((r, g));
+            best = Some((r, x0));
         }
         if solved {
             break;
         }
     }
-    let (r, g) = best.expect("at least one starting guess");
-    Ok((r, g, iterations))
+    let (r, x0) = best.expect("at least one starting guess");
+    Ok((r, x0, iterations))
 }

@@ -11,8 +11,28 @@ pub struct Evaluation {
     pub constraints: Vec<f64>,
     /// Gradient of f (empty when gradients were not asked for).
     pub objective_gradient: Vec<f64>,
-    /// Jacobian of c, one row per constraint (empty when gradients were not asked for).
-    pub jacobian: Vec<Vec<f64>>,
+    /// Jacobian of c, row-major: row `i` is `jacobian[i * n..(i + 1) * n]` for `n` variables
+    /// (empty when gradients were not asked for); see [`Evaluation::jacobian_row`].
+    pub jacobian: Vec<f64>,
+    /// Optional least-squares structure of the objective, `f = sum_k r_k^2`: the Jacobian of
+    /// the residuals `r`, row-major like `jacobian` (empty when the problem does not give it or
+    /// gradients were not asked for). The solver then models the objective's curvature by
+    /// Gauss-Newton, `2 J_r' J_r`, and learns only the rest by quasi-Newton updates.
+    pub residual_jacobian: Vec<f64>,
+}
+
+impl Evaluation {
+    /// Row `i` of the constraint Jacobian (needs gradients).
+    pub fn jacobian_row(&self, i: usize) -> &[f64] {
+        let n = self.objective_gradient.len();
+        &self.jacobian[i * n..(i + 1) * n]
+    }
+
+    /// The Jacobian's rows in order (needs gradients).
+    pub fn jacobian_rows(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.jacobian
+            .chunks_exact(self.objective_gradient.len().max(1))
+    }
 }
 
 /// What the SQP solver needs of a problem. Constraints should be scaled to comparable

@@ -3,12 +3,18 @@
 //! minimise 1/2 d'Bd + g'd + rho * sum(s)
 //! subject to  J d - s <= -c,  s >= 0,  |d_j| <= max_step.
 //! The elastic slacks `s` keep the QP feasible even when the linearised constraints are not;
-//! a positive slack at the solution marks a constraint the step could not satisfy.
+//! a positive slack at the solution marks a constraint the step could not satisfy. Only rows
+//! violated at the current point (c > 0) get a slack: d = 0 with s = c already satisfies every
+//! row, so the QP stays feasible, and near a solution, where no row is violated, it has only
+//! the step's n variables (a third of the KKT system or less).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
 };
+
+/// Rows with a scaled value above minus this get an elastic slack.
+const ELASTIC_ROW_THRESHOLD: f64 = 1e-3;
 
 /// Solution of one QP subproblem.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,10 +31,10 @@ pub struct QpStep {
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpFailure(pub String);
 
-/// Solves the elastic QP. `hessian` is dense n x n (symmetric, positive definite), `jacobian`
-/// has one row of length n per constraint.
+/// Solves the elastic QP. `hessian` is dense n x n, row-major (symmetric, positive definite),
+/// `jacobian` has one row of length n per constraint.
 pub fn solve_elastic_qp(
-    hessian: &[Vec<f64>],
+    hessian: &[f64],
     gradient: &[f64],
     jacobian: &[&[f64]],
     constraints: &[f64],
@@ -37,12 +43,21 @@ pub fn solve_elastic_qp(
 ) -> Result<QpStep, QpFailure> {
     let n = gradient.len();
     let m = constraints.len();
-    let nz = n + m;
+    // slack_of[i]: the column of row i's slack, for violated rows.
+    let mut slack_of = vec![None; m];
+    let mut ns = 0;
+    for (i, &c) in constraints.iter().enumerate() {
+        if c > -ELASTIC_ROW_THRESHOLD {
+            slack_of[i] = Some(n + ns);
+            ns += 1;
+        }
+    }
+    let nz = n + ns;
     // P: upper triangle of blockdiag(B, 0).
     let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
     for c in 0..n {
         for r in 0..=c {
-            let v = hessian[r][c];
+            let v = hessian[r * n + c];
             if v != 0.0 {
                 pi.push(r);
                 pj.push(c);
@@ -52,10 +67,11 @@ pub fn solve_elastic_qp(
     }
     let p = CscMatrix::new_from_triplets(nz, nz, pi, pj, pv);
     let mut q = gradient.to_vec();
-    q.extend(std::iter::repeat_n(elastic_penalty, m));
-    // A z <= b rows: [J -I] (m), [0 -I] (m), [I 0] (n), [-I 0] (n).
+    q.extend(std::iter::repeat_n(elastic_penalty, ns));
+    // A z <= b rows: [J -I_s] (m), [0 -I] (ns), [I 0] (n), [-I 0] (n).
+    let rows = m + ns + 2 * n;
     let (mut ai, mut aj, mut av) = (Vec::new(), Vec::new(), Vec::new());
-    let mut b = Vec::with_capacity(2 * m + 2 * n);
+    let mut b = Vec::with_capacity(rows);
     for (i, row) in jacobian.iter().enumerate() {
         for (j, &v) in row.iter().enumerate() {
             if v != 0.0 {
@@ -64,38 +80,40 @@ pub fn solve_elastic_qp(
                 av.push(v);
             }
         }
-        ai.push(i);
-        aj.push(n + i);
-        av.push(-1.0);
+        if let Some(col) = slack_of[i] {
+            ai.push(i);
+            aj.push(col);
+            av.push(-1.0);
+        }
         b.push(-constraints[i]);
     }
-    for i in 0..m {
-        ai.push(m + i);
-        aj.push(n + i);
+    for k in 0..ns {
+        ai.push(m + k);
+        aj.push(n + k);
         av.push(-1.0);
         b.push(0.0);
     }
     for j in 0..n {
-        ai.push(2 * m + j);
+        ai.push(m + ns + j);
         aj.push(j);
         av.push(1.0);
         b.push(max_step);
-        ai.push(2 * m + n + j);
+        ai.push(m + ns + n + j);
         aj.push(j);
         av.push(-1.0);
         b.push(max_step);
     }
-    let a = CscMatrix::new_from_triplets(2 * m + 2 * n, nz, ai, aj, av);
-    let cones: [SupportedConeT<f64>; 1] = [NonnegativeConeT(2 * m + 2 * n)];
+    let a = CscMatrix::new_from_triplets(rows, nz, ai, aj, av);
+    let cones: [SupportedConeT<f64>; 1] = [NonnegativeConeT(rows)];
     // Tighter than Clarabel's defaults (1e-8): the merit line search needs accurate steps
     // near the solution, where the predicted decrease is tiny.
     let settings = DefaultSettings {
-        verbose: false,
-        presolve_enable: false,
         tol_gap_abs: 1e-11,
         tol_gap_rel: 1e-11,
         tol_feas: 1e-11,
         tol_ktratio: 1e-9,
+        verbose: false,
+        presolve_enable: false,
         ..DefaultSettings::default()
     };
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
@@ -108,7 +126,10 @@ pub fn solve_elastic_qp(
     }
     Ok(QpStep {
         step: sol.x[..n].to_vec(),
-        slack: sol.x[n..].iter().map(|s| s.max(0.0)).collect(),
+        slack: slack_of
+            .iter()
+            .map(|col| col.map_or(0.0, |c| sol.x[c].max(0.0)))
+            .collect(),
         multipliers: sol.z[..m].iter().map(|z| z.max(0.0)).collect(),
     })
 }

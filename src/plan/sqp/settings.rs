@@ -28,7 +28,8 @@ pub struct SqpSettings {
     /// out keeps the QP small. The merit line search still sees every constraint, so a step
     /// that would cross one is cut back and the next QP includes it.
     pub active_threshold: f64,
-    /// Print one line per iteration to standard error (default false).
+    /// Print one line per iteration and one per solve to standard error (default false; true
+    /// when the environment variable `LIFTSIM_SQP_VERBOSE` is set, for diagnosing a solve).
     pub verbose: bool,
 }
 

@@ -84,7 +84,7 @@ fn finite(e: &Evaluation) -> bool {
 
 fn lagrangian_gradient(e: &Evaluation, lambda: &[f64]) -> Vec<f64> {
     let mut g = e.objective_gradient.clone();
-    for (row, &l) in e.jacobian.iter().zip(lambda) {
+    for (row, &l) in e.jacobian_rows().zip(lambda) {
         if l != 0.0 {
             for (gj, rj) in g.iter_mut().zip(row) {
                 *gj += l * rj;
@@ -94,54 +94,159 @@ fn lagrangian_gradient(e: &Evaluation, lambda: &[f64]) -> Vec<f64> {
     g
 }
 
-fn mat_vec(b: &[Vec<f64>], v: &[f64]) -> Vec<f64> {
-    b.iter()
-        .map(|row| row.iter().zip(v).map(|(a, x)| a * x).sum())
-        .collect()
-}
-
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn identity(n: usize, scale: f64) -> Vec<Vec<f64>> {
-    (0..n)
-        .map(|i| (0..n).map(|j| if i == j { scale } else { 0.0 }).collect())
-        .collect()
+/// A dense symmetric n x n matrix, row-major.
+#[derive(Clone)]
+struct Dense {
+    n: usize,
+    v: Vec<f64>,
 }
 
-/// Powell-damped BFGS update of `b` with step `s` and gradient change `y`.
-fn damped_bfgs(b: &mut [Vec<f64>], s: &[f64], y: &[f64]) {
-    let bs = mat_vec(b, s);
-    let sbs = dot(s, &bs);
-    if sbs <= 1e-300 {
-        return;
-    }
-    let sy = dot(s, y);
-    let theta = if sy >= 0.2 * sbs {
-        1.0
-    } else {
-        0.8 * sbs / (sbs - sy)
-    };
-    let r: Vec<f64> = y
-        .iter()
-        .zip(&bs)
-        .map(|(yi, bsi)| theta * yi + (1.0 - theta) * bsi)
-        .collect();
-    let sr = dot(s, &r);
-    if sr <= 1e-300 {
-        return;
-    }
-    for i in 0..b.len() {
-        for j in 0..b.len() {
-            b[i][j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
+impl Dense {
+    fn identity(n: usize, scale: f64) -> Dense {
+        let mut v = vec![0.0; n * n];
+        for i in 0..n {
+            v[i * n + i] = scale;
         }
+        Dense { n, v }
+    }
+
+    fn times(&self, x: &[f64]) -> Vec<f64> {
+        self.v
+            .chunks_exact(self.n.max(1))
+            .map(|row| dot(row, x))
+            .collect()
+    }
+
+    fn max_diagonal(&self) -> f64 {
+        (0..self.n).fold(0.0, |m, i| m.max(self.v[i * self.n + i]))
+    }
+
+    /// Powell-damped BFGS update with step `s` and curvature `y` (stays positive definite).
+    fn damped_bfgs(&mut self, s: &[f64], y: &[f64]) {
+        let bs = self.times(s);
+        let sbs = dot(s, &bs);
+        if sbs <= 1e-300 {
+            return;
+        }
+        let sy = dot(s, y);
+        let theta = if sy >= 0.2 * sbs {
+            1.0
+        } else {
+            0.8 * sbs / (sbs - sy)
+        };
+        let r: Vec<f64> = y
+            .iter()
+            .zip(&bs)
+            .map(|(yi, bsi)| theta * yi + (1.0 - theta) * bsi)
+            .collect();
+        let sr = dot(s, &r);
+        if sr <= 1e-300 {
+            return;
+        }
+        let n = self.n;
+        for i in 0..n {
+            for j in 0..n {
+                self.v[i * n + j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
+            }
+        }
+    }
+}
+
+/// The Gauss-Newton curvature `2 J_r' J_r` of a least-squares objective, or `None` when the
+/// evaluation does not give its residuals' Jacobian.
+fn gauss_newton(e: &Evaluation) -> Option<Dense> {
+    let n = e.objective_gradient.len();
+    if e.residual_jacobian.is_empty() || n == 0 {
+        return None;
+    }
+    let mut g = Dense::identity(n, 0.0);
+    for row in e.residual_jacobian.chunks_exact(n) {
+        for i in 0..n {
+            let ri = 2.0 * row[i];
+            if ri != 0.0 {
+                for j in i..n {
+                    g.v[i * n + j] += ri * row[j];
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            g.v[i * n + j] = g.v[j * n + i];
+        }
+    }
+    Some(g)
+}
+
+/// The model of the Lagrangian's Hessian: damped BFGS. For a least-squares objective it starts
+/// from the Gauss-Newton curvature `2 J_r' J_r` at the start point (nearly the whole Hessian
+/// of the objective, so the first steps are near Newton steps, where an identity start would
+/// take about one iteration per variable to learn the scales); otherwise from the identity,
+/// rescaled at the first update to the problem's curvature (Shanno and Phua 1978). BFGS then
+/// corrects the start both ways: the residuals' own curvature and the constraints'.
+struct Curvature {
+    matrix: Dense,
+    /// Whether no update has been made yet.
+    fresh: bool,
+    /// Whether the start came from the residuals (it is then kept, not rescaled).
+    structured: bool,
+}
+
+/// Regularisation of a Gauss-Newton start, relative to its largest diagonal entry: it only
+/// keeps positive the directions the residuals do not see (relative to each direction's own
+/// curvature it would distort a badly scaled problem).
+const GAUSS_NEWTON_FLOOR: f64 = 1e-10;
+
+impl Curvature {
+    fn new(e: &Evaluation) -> Curvature {
+        let n = e.objective_gradient.len();
+        match gauss_newton(e) {
+            Some(mut g) => {
+                let floor = GAUSS_NEWTON_FLOOR * g.max_diagonal().max(1e-12);
+                for i in 0..n {
+                    g.v[i * n + i] += floor;
+                }
+                Curvature {
+                    matrix: g,
+                    fresh: true,
+                    structured: true,
+                }
+            }
+            None => Curvature {
+                matrix: Dense::identity(n, 1.0),
+                fresh: true,
+                structured: false,
+            },
+        }
+    }
+
+    /// Updates the model for step `s` and Lagrangian-gradient change `y`.
+    fn update(&mut self, s: &[f64], y: &[f64]) {
+        let sy = dot(s, y);
+        if self.fresh && !self.structured && sy > 1e-12 * dot(s, s) {
+            // Bounded, so that a nearly linear first step cannot collapse it.
+            self.matrix = Dense::identity(s.len(), (dot(y, y) / sy).clamp(1e-2, 1e4));
+        }
+        self.matrix.damped_bfgs(s, y);
+        self.fresh = false;
     }
 }
 
 /// Stationarity accepted as optimal when the line search can no longer improve a feasible
 /// point: the merit function cannot resolve finer progress there.
 const STALL_STATIONARITY: f64 = 1e-3;
+
+/// The QP keeps the rows a step this many times the last one could reach (first order): steps
+/// rarely grow faster between iterations, and a row left out that the step crosses still
+/// counts in the line search, which cuts the step back, and enters the next QP.
+const ACTIVE_REACH_FACTOR: f64 = 3.0;
+/// Least reach of that test (in the variables' units), so that a tiny step does not blind the
+/// next QP to rows just beyond it.
+const ACTIVE_REACH_FLOOR: f64 = 1e-4;
 
 /// Minimises `problem` from `x0`.
 pub fn solve_sqp(
@@ -150,19 +255,27 @@ pub fn solve_sqp(
     settings: &SqpSettings,
 ) -> Result<SqpResult> {
     settings.validate()?;
-    let n = problem.variable_count();
     let mut x = x0.to_vec();
     let mut evaluations = 1;
     let mut ev = problem.evaluate(&x, true);
     let mut lambda = vec![0.0; problem.constraint_count()];
-    let done = |status, x: Vec<f64>, ev: &Evaluation, lambda: Vec<f64>, it, evals| SqpResult {
-        status,
-        x,
-        objective: ev.objective,
-        constraints: ev.constraints.clone(),
-        multipliers: lambda,
-        iterations: it,
-        evaluations: evals,
+    let started = std::time::Instant::now();
+    let done = |status, x: Vec<f64>, ev: &Evaluation, lambda: Vec<f64>, it, evals| {
+        if settings.verbose {
+            eprintln!(
+                "solve: {status:?} after {it} iterations, {evals} evaluations, {:.2} ms",
+                1e3 * started.elapsed().as_secs_f64()
+            );
+        }
+        SqpResult {
+            status,
+            x,
+            objective: ev.objective,
+            constraints: ev.constraints.clone(),
+            multipliers: lambda,
+            iterations: it,
+            evaluations: evals,
+        }
     };
     if !finite(&ev) {
         return Ok(done(
@@ -174,23 +287,30 @@ pub fn solve_sqp(
             evaluations,
         ));
     }
-    let mut b = identity(n, 1.0);
+    let mut curvature = Curvature::new(&ev);
+    let mut b = curvature.matrix.clone();
     let mut mu: f64 = 1.0;
-    let mut first_update = true;
     let mut fresh_hessian = true;
+    // How far (Euclidean) the next step may plausibly reach: a few times the last one.
+    let mut reach = f64::INFINITY;
     for it in 1..=settings.max_iterations {
-        // The QP sees only the constraints near their bounds.
+        // The QP sees only the constraints near their bounds: within the threshold, and near
+        // enough that a step of the plausible reach could meet them by the linearisation.
         let active: Vec<usize> = (0..ev.constraints.len())
             .filter(|&i| ev.constraints[i] >= -settings.active_threshold)
-            // A row no step can change (e.g. at a fixed end posture) only poisons the QP's
-            // multipliers; its value still counts for feasibility.
-            .filter(|&i| ev.jacobian[i].iter().any(|g| *g != 0.0))
+            .filter(|&i| {
+                let row = ev.jacobian_row(i);
+                // A row no step can change (e.g. at a fixed end posture) only poisons the
+                // QP's multipliers; its value still counts for feasibility.
+                row.iter().any(|g| *g != 0.0)
+                    && ev.constraints[i] + reach * dot(row, row).sqrt() >= 0.0
+            })
             .collect();
-        let rows: Vec<&[f64]> = active.iter().map(|&i| ev.jacobian[i].as_slice()).collect();
+        let rows: Vec<&[f64]> = active.iter().map(|&i| ev.jacobian_row(i)).collect();
         let values: Vec<f64> = active.iter().map(|&i| ev.constraints[i]).collect();
-        let qp_at = |b: &[Vec<f64>], c: &[f64]| {
+        let qp_at = |b: &Dense, c: &[f64]| {
             solve_elastic_qp(
-                b,
+                &b.v,
                 &ev.objective_gradient,
                 &rows,
                 c,
@@ -198,11 +318,13 @@ pub fn solve_sqp(
                 settings.max_step,
             )
         };
+        let qp_started = std::time::Instant::now();
         let qp = match qp_at(&b, &values) {
             Ok(q) => q,
             Err(_) => {
                 // A badly scaled quasi-Newton matrix is the usual cause: restart it once.
-                b = identity(n, 1.0);
+                curvature = Curvature::new(&ev);
+                b = curvature.matrix.clone();
                 match qp_at(&b, &values) {
                     Ok(q) => q,
                     Err(e) => {
@@ -218,14 +340,16 @@ pub fn solve_sqp(
                 }
             }
         };
+        let qp_ms = 1e3 * qp_started.elapsed().as_secs_f64();
         lambda = vec![0.0; ev.constraints.len()];
         for (k, &i) in active.iter().enumerate() {
             lambda[i] = qp.multipliers[k];
         }
         let d = qp.step;
+        reach = ACTIVE_REACH_FACTOR * dot(&d, &d).sqrt() + ACTIVE_REACH_FLOOR;
         let (worst_i, worst) = max_violation(&ev.constraints);
         let feasible = worst <= settings.feasibility_tolerance;
-        let bd = mat_vec(&b, &d);
+        let bd = b.times(&d);
         // First-order optimality with the QP's multipliers: the Lagrangian's gradient and
         // complementarity, both independent of the quasi-Newton matrix.
         let grad_l = lagrangian_gradient(&ev, &lambda);
@@ -250,7 +374,7 @@ pub fn solve_sqp(
                     .enumerate()
                     .fold((0, 0.0), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
             eprintln!(
-                "it {it} f {:.8} viol {worst:.2e} stat {stationarity:.2e} compl {complementarity:.2e} step {step_norm:.2e} mu {mu:.1} active {} lambda_max {lv:.2e} at {}",
+                "it {it} f {:.8} viol {worst:.2e} stat {stationarity:.2e} compl {complementarity:.2e} step {step_norm:.2e} mu {mu:.1} active {} qp {qp_ms:.2} ms lambda_max {lv:.2e} at {}",
                 ev.objective,
                 active.len(),
                 problem.constraint_name(li)
@@ -285,7 +409,7 @@ pub fn solve_sqp(
         let lin_violation: f64 = ev
             .constraints
             .iter()
-            .zip(&ev.jacobian)
+            .zip(ev.jacobian_rows())
             .map(|(c, row)| (c + dot(row, &d)).max(0.0))
             .sum();
         let descent =
@@ -306,7 +430,7 @@ pub fn solve_sqp(
                 tried_correction = true;
                 let shifted: Vec<f64> = active
                     .iter()
-                    .map(|&i| et.constraints[i] - dot(&ev.jacobian[i], &d))
+                    .map(|&i| et.constraints[i] - dot(ev.jacobian_row(i), &d))
                     .collect();
                 if let Ok(corr) = qp_at(&b, &shifted) {
                     let xc: Vec<f64> = x.iter().zip(&corr.step).map(|(xi, di)| xi + di).collect();
@@ -328,10 +452,10 @@ pub fn solve_sqp(
         let Some(x_new) = trial else {
             if !fresh_hessian {
                 // The quasi-Newton model has gone stale along curved constraints: restart it
-                // from the identity and try again from the same point.
-                b = identity(n, 1.0);
+                // and try again from the same point.
+                curvature = Curvature::new(&ev);
+                b = curvature.matrix.clone();
                 fresh_hessian = true;
-                first_update = true;
                 continue;
             }
             let status = if feasible && stationarity <= STALL_STATIONARITY {
@@ -368,14 +492,8 @@ pub fn solve_sqp(
         let g_old = lagrangian_gradient(&ev, &lambda);
         let g_new = lagrangian_gradient(&ev_new, &lambda);
         let y: Vec<f64> = g_new.iter().zip(&g_old).map(|(a, b)| a - b).collect();
-        let sy = dot(&s, &y);
-        if first_update && sy > 1e-12 * dot(&s, &s) {
-            // Shanno-Phua scaling of the initial matrix to the problem's curvature, bounded so
-            // that a nearly linear first step cannot collapse it.
-            b = identity(n, (dot(&y, &y) / sy).clamp(1e-2, 1e4));
-            first_update = false;
-        }
-        damped_bfgs(&mut b, &s, &y);
+        curvature.update(&s, &y);
+        b = curvature.matrix.clone();
         x = x_new;
         ev = ev_new;
     }

@@ -23,7 +23,8 @@ impl<F: Fn(&[f64]) -> (f64, Vec<f64>, Vec<f64>, Vec<Vec<f64>>)> NonlinearProgram
                 objective,
                 constraints,
                 objective_gradient,
-                jacobian,
+                jacobian: jacobian.concat(),
+                residual_jacobian: Vec::new(),
             }
         } else {
             Evaluation {
@@ -201,4 +202,85 @@ fn a_problem_that_cannot_be_evaluated_is_a_numerical_error_status() {
         }
     )
     .is_err());
+}
+
+/// A badly scaled linear least-squares problem under a binding linear constraint, given with
+/// its residuals' Jacobian: r_i = s_i (x_i - 1), s_i = 10^(i/3), i = 0..9, subject to
+/// sum x_i <= 5. The optimum is analytic: x_i = 1 - lambda / (2 s_i^2) with lambda =
+/// 5 / sum 1 / (2 s_i^2). The Gauss-Newton start is the exact Hessian, so the SQP takes Newton
+/// steps from the first iteration; BFGS from the identity must learn the four decades of
+/// curvature first.
+#[test]
+fn least_squares_structure_reaches_the_constrained_optimum_sooner() {
+    const N: usize = 10;
+    let scale = |i: usize| 10f64.powf(i as f64 / 3.0);
+    struct LeastSquares<S: Fn(usize) -> f64> {
+        structured: bool,
+        scale: S,
+    }
+    impl<S: Fn(usize) -> f64> NonlinearProgram for LeastSquares<S> {
+        fn variable_count(&self) -> usize {
+            N
+        }
+        fn constraint_count(&self) -> usize {
+            1
+        }
+        fn evaluate(&self, x: &[f64], with_gradients: bool) -> Evaluation {
+            let r: Vec<f64> = (0..N).map(|i| (self.scale)(i) * (x[i] - 1.0)).collect();
+            let mut e = Evaluation {
+                objective: r.iter().map(|v| v * v).sum(),
+                constraints: vec![x.iter().sum::<f64>() - 5.0],
+                ..Default::default()
+            };
+            if with_gradients {
+                e.objective_gradient = (0..N).map(|i| 2.0 * r[i] * (self.scale)(i)).collect();
+                e.jacobian = vec![1.0; N];
+                if self.structured {
+                    let mut jr = vec![0.0; N * N];
+                    for i in 0..N {
+                        jr[i * N + i] = (self.scale)(i);
+                    }
+                    e.residual_jacobian = jr;
+                }
+            }
+            e
+        }
+        fn constraint_name(&self, _i: usize) -> String {
+            "sum".into()
+        }
+    }
+    // A trust box wide enough for the Newton step (x_0 moves by about 3.9).
+    let settings = SqpSettings {
+        max_step: 10.0,
+        ..SqpSettings::default()
+    };
+    let x0 = [0.0; N];
+    let plain = LeastSquares {
+        structured: false,
+        scale,
+    };
+    let gn = LeastSquares {
+        structured: true,
+        scale,
+    };
+    let plain = solve_sqp(&plain, &x0, &settings).unwrap();
+    let gn = solve_sqp(&gn, &x0, &settings).unwrap();
+    let lambda = 5.0 / (0..N).map(|i| 0.5 / scale(i).powi(2)).sum::<f64>();
+    for r in [&plain, &gn] {
+        assert_eq!(r.status, SqpStatus::Solved, "{r:?}");
+        for i in 0..N {
+            let exact = 1.0 - lambda / (2.0 * scale(i).powi(2));
+            assert!(
+                (r.x[i] - exact).abs() < 1e-5,
+                "x[{i}] {} vs {exact}: {r:?}",
+                r.x[i]
+            );
+        }
+    }
+    assert!(
+        gn.iterations <= 3 && gn.iterations < plain.iterations,
+        "Gauss-Newton start: {} iterations, identity start: {}",
+        gn.iterations,
+        plain.iterations
+    );
 }
