@@ -13,6 +13,7 @@ use liftsim::dynamics::{inverse_dynamics, HeldLoad};
 use liftsim::plan::limits::joint_limits;
 use liftsim::plan::motion::MotionBasis;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
+use liftsim::plan::posture::{predict_posture, PostureGoal};
 use liftsim::plan::problem::{LiftProblem, ProblemSettings, Surface};
 use liftsim::plan::sqp::NonlinearProgram;
 use liftsim::task::Task;
@@ -75,6 +76,29 @@ fn bench(c: &mut Criterion) {
     );
     c.bench_function("objective_constraints_and_gradients_60_frames", |b| {
         b.iter(|| problem.evaluate(black_box(&plan.parameters), true))
+    });
+    // What a line search evaluates: values only.
+    c.bench_function("objective_and_constraints_60_frames", |b| {
+        b.iter(|| problem.evaluate(black_box(&plan.parameters), false))
+    });
+
+    // One posture prediction (three SQP solves from the standard guesses): the start posture.
+    let goal = PostureGoal {
+        model: &model,
+        load,
+        container: t.container,
+        container_centre_m: t.origin.container_centre_m(&t.container),
+        limits,
+        strength: &strength,
+        style: t.posture.clone().unwrap_or_default().style,
+        forearm_angle_rad: None,
+        slabs: Vec::new(),
+    };
+    c.bench_function("predict_posture/default_start", |b| {
+        b.iter(|| predict_posture(black_box(&goal)).unwrap())
+    });
+    c.bench_function("posture_evaluation", |b| {
+        b.iter(|| goal.evaluate(black_box(&[0.3, 1.2, 1.2, 0.6, 0.4]), true))
     });
 
     let mut group = c.benchmark_group("plan");

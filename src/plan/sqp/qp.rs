@@ -16,6 +16,9 @@ use clarabel::solver::{
 /// Rows with a scaled value above minus this get an elastic slack.
 const ELASTIC_ROW_THRESHOLD: f64 = 1e-3;
 
+/// QPs solved to a tolerance below this refine their linear solves.
+const REFINE_BELOW_TOLERANCE: f64 = 1e-9;
+
 /// Solution of one QP subproblem.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpStep {
@@ -31,8 +34,9 @@ pub struct QpStep {
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpFailure(pub String);
 
-/// Solves the elastic QP. `hessian` is dense n x n, row-major (symmetric, positive definite),
-/// `jacobian` has one row of length n per constraint.
+/// Solves the elastic QP to `tolerance` (Clarabel's gap and feasibility tolerances). `hessian`
+/// is dense n x n, row-major (symmetric, positive definite), `jacobian` has one row of length n
+/// per constraint.
 pub fn solve_elastic_qp(
     hessian: &[f64],
     gradient: &[f64],
@@ -40,6 +44,7 @@ pub fn solve_elastic_qp(
     constraints: &[f64],
     elastic_penalty: f64,
     max_step: f64,
+    tolerance: f64,
 ) -> Result<QpStep, QpFailure> {
     let n = gradient.len();
     let m = constraints.len();
@@ -105,13 +110,16 @@ pub fn solve_elastic_qp(
     }
     let a = CscMatrix::new_from_triplets(rows, nz, ai, aj, av);
     let cones: [SupportedConeT<f64>; 1] = [NonnegativeConeT(rows)];
-    // Tighter than Clarabel's defaults (1e-8): the merit line search needs accurate steps
-    // near the solution, where the predicted decrease is tiny.
+    // Near a solution tighter than Clarabel's defaults (1e-8): the merit line search needs
+    // accurate steps there, where the predicted decrease is tiny.
     let settings = DefaultSettings {
-        tol_gap_abs: 1e-11,
-        tol_gap_rel: 1e-11,
-        tol_feas: 1e-11,
-        tol_ktratio: 1e-9,
+        tol_gap_abs: tolerance,
+        tol_gap_rel: tolerance,
+        tol_feas: tolerance,
+        tol_ktratio: 100.0 * tolerance,
+        // Refining each linear solve costs a sixth of the QP's time and matters only for the
+        // accurate steps near a solution.
+        iterative_refinement_enable: tolerance < REFINE_BELOW_TOLERANCE,
         verbose: false,
         presolve_enable: false,
         ..DefaultSettings::default()

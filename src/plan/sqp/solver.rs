@@ -248,6 +248,19 @@ const ACTIVE_REACH_FACTOR: f64 = 3.0;
 /// next QP to rows just beyond it.
 const ACTIVE_REACH_FLOOR: f64 = 1e-4;
 
+/// A line-search step below this share of the QP step counts as short.
+const SHORT_STEP: f64 = 0.05;
+/// After this many short steps in a row, the Hessian model restarts from Gauss-Newton.
+const SHORT_STEP_RUN: usize = 3;
+
+/// The QP's tolerance far from a solution (Clarabel's gap and feasibility tolerances).
+const QP_TOLERANCE_FAR: f64 = 1e-7;
+/// The QP's tolerance near a solution.
+const QP_TOLERANCE_NEAR: f64 = 1e-11;
+/// The next QP's tolerance as a share of the last step's length: a step need only be as exact
+/// as it is small.
+const QP_TOLERANCE_SHARE: f64 = 1e-4;
+
 /// Minimises `problem` from `x0`.
 pub fn solve_sqp(
     problem: &dyn NonlinearProgram,
@@ -291,8 +304,13 @@ pub fn solve_sqp(
     let mut b = curvature.matrix.clone();
     let mut mu: f64 = 1.0;
     let mut fresh_hessian = true;
+    let mut short_steps = 0;
     // How far (Euclidean) the next step may plausibly reach: a few times the last one.
     let mut reach = f64::INFINITY;
+    // The QP's tolerance, loose while the steps are long (they need not be exact) and tight
+    // when they are short: near a solution, where the line search must resolve tiny predicted
+    // decreases, and where no step reduces an infeasibility, which a short step must show.
+    let mut qp_tolerance = QP_TOLERANCE_FAR;
     for it in 1..=settings.max_iterations {
         // The QP sees only the constraints near their bounds: within the threshold, and near
         // enough that a step of the plausible reach could meet them by the linearisation.
@@ -308,6 +326,7 @@ pub fn solve_sqp(
             .collect();
         let rows: Vec<&[f64]> = active.iter().map(|&i| ev.jacobian_row(i)).collect();
         let values: Vec<f64> = active.iter().map(|&i| ev.constraints[i]).collect();
+        let tolerance = qp_tolerance;
         let qp_at = |b: &Dense, c: &[f64]| {
             solve_elastic_qp(
                 &b.v,
@@ -316,6 +335,7 @@ pub fn solve_sqp(
                 c,
                 settings.elastic_penalty,
                 settings.max_step,
+                tolerance,
             )
         };
         let qp_started = std::time::Instant::now();
@@ -367,6 +387,7 @@ pub fn solve_sqp(
         let x_norm = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let kkt = stationarity <= settings.optimality_tolerance
             && complementarity <= settings.optimality_tolerance;
+        qp_tolerance = (QP_TOLERANCE_SHARE * step_norm).clamp(QP_TOLERANCE_NEAR, QP_TOLERANCE_FAR);
         if settings.verbose {
             let (li, lv) =
                 lambda
@@ -424,9 +445,13 @@ pub fn solve_sqp(
             if finite(&et) && merit(&et) <= phi0 + settings.armijo * alpha * descent {
                 break Some(xt);
             }
-            if !tried_correction && finite(&et) {
-                // Second-order correction (against the Maratos effect): re-solve the QP with the
-                // constraints' curvature along d, c(x + d) - J d, in place of c(x).
+            if !tried_correction
+                && finite(&et)
+                && violation(&et.constraints) > violation(&ev.constraints)
+            {
+                // Second-order correction (against the Maratos effect), when the step was
+                // rejected for the violation it added: re-solve the QP with the constraints'
+                // curvature along d, c(x + d) - J d, in place of c(x).
                 tried_correction = true;
                 let shifted: Vec<f64> = active
                     .iter()
@@ -492,7 +517,20 @@ pub fn solve_sqp(
         let g_old = lagrangian_gradient(&ev, &lambda);
         let g_new = lagrangian_gradient(&ev_new, &lambda);
         let y: Vec<f64> = g_new.iter().zip(&g_old).map(|(a, b)| a - b).collect();
-        curvature.update(&s, &y);
+        short_steps = if alpha < SHORT_STEP {
+            short_steps + 1
+        } else {
+            0
+        };
+        if curvature.structured && short_steps >= SHORT_STEP_RUN {
+            // A run of short steps: the quasi-Newton model has drifted from the curvature
+            // (damped updates along curved constraints). Start it again from the Gauss-Newton
+            // term at the new point, which costs nothing to form.
+            curvature = Curvature::new(&ev_new);
+            short_steps = 0;
+        } else {
+            curvature.update(&s, &y);
+        }
         b = curvature.matrix.clone();
         x = x_new;
         ev = ev_new;
