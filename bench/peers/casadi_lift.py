@@ -19,12 +19,15 @@ coefficients the NLP variables and the boundary conditions (theta(0), theta(T), 
 at both ends, zero acceleration at T) linear equalities: the same feasible set as liftsim's
 Jacobi basis. Objective: trapezoidal sum over the frames of sum_j (tau_j / S_j)^2 [s].
 Constraints: every family of liftsim's, each row scaled as liftsim scales it (value <= 0 holds).
-IPOPT starts from the minimum-degree blend theta_I + (theta_F - theta_I)(6s^2 - 8s^3 + 3s^4),
-not from liftsim's multi-start guess.
+IPOPT is solved from two starts: the plan's `start_coefficients`, the guess liftsim's SQP began
+its winning solve from (same formulation, same start: the fair comparison, `ipopt` in OUT.json),
+and the minimum-degree blend theta_I + (theta_F - theta_I)(6s^2 - 8s^3 + 3s^4), a straight path
+between the postures that ignores the tables (`ipopt_blend`), to show how much the start matters.
 
-Writes OUT.json: the objective and largest scaled violation of IPOPT's solution and, evaluated
-by the same CasADi functions, of liftsim's own coefficients; IPOPT's status and its median wall
-time over the repeats. With --evaluate-only, no solve: only the evaluation at liftsim's plan.
+Writes OUT.json: the objective and largest scaled violation of IPOPT's solutions and, evaluated
+by the same CasADi functions, of liftsim's own coefficients and of its start; IPOPT's status and
+its median wall time over the repeats, per start. With --evaluate-only, no solve: only the
+evaluations at liftsim's plan and start.
 """
 import json
 import statistics
@@ -483,7 +486,7 @@ class Formulation:
                 out[family] = (v, lim)
         return out
 
-    def start(self):
+    def blend(self):
         """The minimum-degree blend q0 + (qT - q0)(6 s^2 - 8 s^3 + 3 s^4)."""
         x = np.zeros(5 * (DEGREE + 1))
         for j in range(5):
@@ -491,14 +494,15 @@ class Formulation:
             x[j * (DEGREE + 1): j * (DEGREE + 1) + 5] = [self.q0[j], 0.0, 6 * d, -8 * d, 3 * d]
         return x
 
-    def solve(self):
+    def solve(self, x0):
+        """IPOPT from the coefficients x0: (solution, status, iterations, wall time [s])."""
         opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-8,
                 "ipopt.max_iter": 3000, **IPOPT_OPTIONS}
         solver = ca.nlpsol("ipopt", "ipopt", self.nlp, opts)
         lbg = np.concatenate([np.zeros(self.n_eq), -np.inf * np.ones(self.n_rows)])
         ubg = np.zeros(self.n_eq + self.n_rows)
         t0 = time.perf_counter()
-        sol = solver(x0=self.start(), lbg=lbg, ubg=ubg)
+        sol = solver(x0=x0, lbg=lbg, ubg=ubg)
         wall = time.perf_counter() - t0
         stats = solver.stats()
         return np.array(sol["x"]).ravel(), stats["return_status"], stats["iter_count"], wall
@@ -543,17 +547,26 @@ def main(argv):
         liftsim_solve_time_s=plan["solve_time_s"],
         at_liftsim=at_liftsim,
         objective_relative_difference=abs(at_liftsim["objective_s"] - plan["objective"]) / abs(plan["objective"]),
-        start="minimum-degree blend between the postures",
     )
+    # The two starts: liftsim's own (plan.json's start_coefficients, the same layout as its
+    # coefficients), and the straight blend between the postures.
+    if "start_coefficients" not in plan:
+        raise SystemExit("casadi_lift: the plan has no start_coefficients (made by an older liftsim)")
+    starts = {
+        "ipopt": ("liftsim's start_coefficients",
+                  np.array(plan["start_coefficients"], dtype=float).ravel()),
+        "ipopt_blend": ("minimum-degree blend between the postures", form.blend()),
+    }
+    for key, (label, x0) in starts.items():
+        out[f"{key}_start"] = dict(label=label, **form.evaluate(x0))
     if not evaluate_only:
-        times, best = [], None
-        for _ in range(repeats):
-            x, status, iters, wall = form.solve()
-            times.append(wall)
-            best = (x, status, iters)
-        x, status, iters = best
-        out["ipopt"] = dict(status=status, iterations=iters, median_time_s=statistics.median(times),
-                            times_s=times, **form.evaluate(x))
+        for key, (label, x0) in starts.items():
+            times = []
+            for _ in range(repeats):
+                x, status, iters, wall = form.solve(x0)
+                times.append(wall)
+            out[key] = dict(start=label, status=status, iterations=iters,
+                            median_time_s=statistics.median(times), times_s=times, **form.evaluate(x))
     json.dump(out, open(out_path, "w"), indent=1)
     print(json.dumps(out))
 

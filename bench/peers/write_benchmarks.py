@@ -88,26 +88,46 @@ def casadi_table(out, tasks):
     print("Each task planned with `--constant-strength` (each joint's strength its peak), and the same")
     print("problem rebuilt in CasADi from the plan's task and the exported URDF/MJCF")
     print("(bench/peers/casadi_lift.py): same frames, weights, objective and constraint rows, monomial")
-    print("coefficients with the boundary conditions as equalities. IPOPT (exact Hessian, tol 1e-8) starts")
-    print("from the minimum-degree blend between the postures, not from liftsim's multi-start guess.")
+    print("coefficients with the boundary conditions as equalities. IPOPT (exact Hessian, tol 1e-8) is")
+    print("solved twice per task: from the plan's `start_coefficients`, the starting guess liftsim's SQP")
+    print("began its winning solve from (same formulation, same start: the comparison below), and from")
+    print("the straight minimum-degree blend between the postures (the second table), which ignores the")
+    print("tables and shows how much the start matters.")
     print("Violations: the largest scaled row of liftsim's problem, both evaluated by the CasADi functions.")
-    print("Times: liftsim's median `solve_time_s` (which also includes predicting the two postures that")
-    print("CasADi takes as given) and IPOPT's median wall time of `solver(...)` (not the symbolic build);")
-    print("ratio = IPOPT / liftsim. \"At liftsim\": the CasADi objective at liftsim's own coefficients")
+    print("Times: liftsim's median `solve_time_s` and IPOPT's median wall time of `solver(...)` (not the")
+    print("symbolic build); ratio = IPOPT / liftsim. liftsim's time is the whole plan: it also predicts")
+    print("the two end postures and the via postures its start passes through, runs a kinematic phase")
+    print("(geometry only) before the full problem, and tries any earlier guesses that failed; IPOPT is")
+    print("given the postures and the start. \"At liftsim\": the CasADi objective at liftsim's own coefficients")
     print("against liftsim's reported objective, the check that both formulations are the same.\n")
-    print("| task | liftsim objective [s] | CasADi objective [s] | rel. difference | CasADi at liftsim, rel. | liftsim violation | IPOPT violation | IPOPT status | liftsim median [s] | IPOPT median [s] | ratio |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("### IPOPT from liftsim's start\n")
+    print("| task | liftsim objective [s] | CasADi objective [s] | rel. difference | CasADi at liftsim, rel. | start violation | liftsim violation | IPOPT violation | IPOPT status | IPOPT iterations | liftsim median [s] | IPOPT median [s] | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    results = {}
     for t in tasks:
         runs = [json.load(open(p)) for p in sorted(glob.glob(f"{out}/{t}/constant/run*/plan.json"))]
         r = json.load(open(f"{out}/{t}/constant/casadi.json"))
+        results[t] = (runs[0]["objective"], r)
         ip, at = r["ipopt"], r["at_liftsim"]
         lift_obj = runs[0]["objective"]
         med = statistics.median(p["solve_time_s"] for p in runs)
         rel = (lift_obj - ip["objective_s"]) / abs(ip["objective_s"])
         print(f"| {t} | {lift_obj:.4f} | {ip['objective_s']:.4f} | {rel:+.2%} | {r['objective_relative_difference']:.1e} "
-              f"| {at['largest_violation']:.1e} | {ip['largest_violation']:.1e} | {ip['status']} | {med:.2f} "
+              f"| {r['ipopt_start']['largest_violation']:.1e} | {at['largest_violation']:.1e} | {ip['largest_violation']:.1e} | {ip['status']} | {ip['iterations']} | {med:.2f} "
               f"| {ip['median_time_s']:.2f} | {ip['median_time_s'] / med:.1f} |")
     print("\nRel. difference = (liftsim - CasADi) / CasADi: negative where liftsim found the lower objective.")
+    print("Start violation: the largest scaled row at the shared start (it is a path around the table")
+    print("edge through predicted via postures, not a feasible motion).")
+    print("\n### IPOPT from the straight blend between the postures\n")
+    print("The start's own objective and violation, then IPOPT's result from it (rel. difference as above).\n")
+    print("| task | start objective [s] | start violation | CasADi objective [s] | rel. difference | IPOPT violation | IPOPT status | IPOPT iterations | IPOPT median [s] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for t in tasks:
+        lift_obj, r = results[t]
+        st, ip = r["ipopt_blend_start"], r["ipopt_blend"]
+        rel = (lift_obj - ip["objective_s"]) / abs(ip["objective_s"])
+        print(f"| {t} | {st['objective_s']:.4f} | {st['largest_violation']:.1e} | {ip['objective_s']:.4f} | {rel:+.2%} "
+              f"| {ip['largest_violation']:.1e} | {ip['status']} | {ip['iterations']} | {ip['median_time_s']:.2f} |")
 
 
 if __name__ == "__main__":
