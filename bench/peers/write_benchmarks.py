@@ -63,24 +63,58 @@ def moco_table(out, tasks):
     if not runs:
         print("Not measured in this run.")
         return
-    print("The plan's .osim export (coordinate actuators, optimal force = the joint's peak strength), its")
-    print("start and end postures at rest, its duration and the range of motion as bounds;")
-    print("`MocoControlGoal` (the integral of the squared controls tau / S, liftsim's objective with")
-    print("`--constant-strength`), MocoCasADiSolver with IPOPT (limited-memory Hessian, 50 mesh intervals,")
-    print("tolerance 1e-6) from the minimum-jerk blend between the postures. Moco's problem has no")
-    print("balance and no container-clearance rows and no end-acceleration conditions, so its optimum")
-    print("is lower than liftsim's: the objectives measure the price of those constraints, not a")
-    print("solver gap. Times: one Moco solve against liftsim's median `solve_time_s`.\n")
-    print("| task | liftsim objective [s] | Moco objective [s] | Moco status | liftsim median [s] | Moco solve [s] | ratio |")
-    print("|---|---|---|---|---|---|---|")
+    first = json.load(open(runs[0][1]))
+    with_acc = "acceleration" not in first.get("without", [])
+    print("The plan's .osim export, torque-driven (coordinate actuators, optimal force = the joint's")
+    print("constant strength), `MocoControlGoal` (the integral of the squared controls tau / S: liftsim's")
+    print("objective with `--constant-strength`), the plan's start and end postures at rest and its")
+    print("duration (bench/peers/moco_lift.py). From liftsim's problem, Moco is given: the range of motion")
+    print("and velocity bounds as state bounds, |tau / S| <= 1 as control bounds, balance as two path")
+    print("constraints (`MocoOutputBoundConstraint`: the centre of pressure within the plan's heel and toe")
+    print("limits, 2 cm margins included; the foot is welded to the ground through a massless sole, and")
+    print("the two welds' reaction moments about the heel and toe limits must have opposite signs), the")
+    print("container's floor clearance (its centre's height; resting window as liftsim's), zero joint")
+    print("accelerations at the end (`MocoFinalOutputGoal` in endpoint-constraint mode)", end="")
+    if with_acc:
+        print(" and the acceleration\nbounds (path constraints on each coordinate's `acceleration`). Moco enforces path")
+        print("constraints at its mesh points only, not at the Hermite-Simpson midpoints.", end="")
+    else:
+        print(". The acceleration\nbounds were left out in this run (`--without acceleration`).", end="")
+    print(" The limits are read from\nthe plan's constraint report. Moco cannot express liftsim's jerk bounds (its controls need not")
+    print("be smooth) nor the box's clearance from the body's capsules and spheres or from the tables (its")
+    print("distance constraint is between frame origins), several of which are active in liftsim's FK-A")
+    print(f"plan; and its motion is a collocated trajectory ({first.get('mesh_intervals')} mesh intervals, Hermite-Simpson), far")
+    print("freer than liftsim's 8th-order polynomials sampled at 60 frames. So Moco's optimum is lower: the")
+    print("gap measures those differences, not a solver gap. MocoCasADiSolver with IPOPT (limited-memory")
+    print("Hessian, tolerance 1e-6, forward finite differences, random sparsity detection) from the")
+    print("minimum-jerk blend between the postures. The solution is")
+    print("checked by OpenSim at its own times: its centre of pressure's range against the limits, its")
+    print("largest |acceleration| / bound, the box bottom's least margin over the floor bound and the")
+    print("largest |end acceleration|. \"CoP rows at liftsim's plan\": the balance rows' centre of pressure")
+    print("at liftsim's own frames (q, qd, tau) against plan.json's `cop_x`, the check that Moco's balance")
+    print("rows are liftsim's.")
+    print("Times: one Moco solve against liftsim's median `solve_time_s` with `--constant-strength`")
+    print("(which includes its posture predictions and kinematic phase); ratio = Moco / liftsim.\n")
+    print("| task | liftsim objective [s] | Moco objective [s] | Moco status | Moco iterations | CoP range [m] | CoP limits [m] | CoP rows at liftsim's plan, error [m] | max \\|accel.\\| / bound | floor margin [m] | end accel. [rad/s^2] | liftsim median [s] | Moco solve [s] | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for t, path in runs:
         m = json.load(open(path))
         lift = [json.load(open(p)) for p in sorted(glob.glob(f"{out}/{t}/constant/run*/plan.json"))]
         med = statistics.median(r["solve_time_s"] for r in lift)
         obj = m["objective"]
         obj_s = f"{obj:.4f}" if obj is not None else "-"
-        print(f"| {t} | {lift[0]['objective']:.4f} | {obj_s} | {m['status']} | {med:.2f} | {m['solve_s']:.1f} | {m['solve_s'] / med:.0f} |")
-    print(f"\n{json.load(open(runs[0][1]))['opensim']}.")
+        cop = m.get("cop_range_m")
+        cop_s = f"{cop[0]:.3f} .. {cop[1]:.3f}" if cop else "-"
+        lim = m["balance_limits_m"]
+        floor = m.get("floor_margin_m")
+        floor_s = f"{floor:.1e}" if floor is not None else "-"
+        acc = m.get("end_acceleration_rad_s2")
+        acc_s = f"{acc:.1e}" if acc is not None else "-"
+        over = m.get("acceleration_over_limit")
+        over_s = f"{over:.2f}" if over is not None else "-"
+        print(f"| {t} | {lift[0]['objective']:.4f} | {obj_s} | {m['status']} | {m.get('iterations', '-')} | {cop_s} "
+              f"| {lim[0]:.3f} .. {lim[1]:.3f} | {m['balance_rows_error_at_plan_m']:.1e} | {over_s} | {floor_s} | {acc_s} | {med:.2f} | {m['solve_s']:.1f} | {m['solve_s'] / med:.0f} |")
+    print(f"\n{first['opensim']}.")
 
 
 def casadi_table(out, tasks):
