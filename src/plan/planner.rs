@@ -13,7 +13,7 @@ use crate::plan::initial_guess::{motion_through, via_paths};
 use crate::plan::limits::joint_limits;
 use crate::plan::motion::Motion;
 use crate::plan::motion::{MotionBasis, MONOMIAL_COUNT};
-use crate::plan::posture::{predict_posture, PostureGoal};
+use crate::plan::posture::{predict_posture, predict_via_posture, PostureGoal};
 use crate::plan::problem::{
     FrameValues, LiftProblem, Phase, ProblemSettings, StrengthFunction, Surface,
 };
@@ -394,7 +394,7 @@ pub(crate) fn plan_task_with_dp(
         if let Some((_, q)) = memo.iter().find(|(c, _)| *c == centre) {
             return Ok(*q);
         }
-        let p = predict_posture(&goal_at(centre, crate::task::Style::Free))?;
+        let p = predict_via_posture(&goal_at(centre, crate::task::Style::Free))?;
         let q = (p.status == SqpStatus::Solved).then_some(p.q);
         memo.push((centre, q));
         Result::Ok(q)

@@ -256,10 +256,15 @@ fn better(
     }
 }
 
-fn solve_from(goal: &PostureGoal, start: &[f64; JOINT_COUNT]) -> Result<(PredictedPosture, f64)> {
+fn solve_from(
+    goal: &PostureGoal,
+    start: &[f64; JOINT_COUNT],
+    loose: bool,
+) -> Result<(PredictedPosture, f64)> {
     let settings = SqpSettings {
         max_iterations: 150,
         max_step: 0.3,
+        optimality_tolerance: if loose { VIA_OPTIMALITY } else { 1e-6 },
         ..SqpSettings::default()
     };
     let r = solve_sqp(goal, start, &settings)?;
@@ -278,7 +283,31 @@ fn solve_from(goal: &PostureGoal, start: &[f64; JOINT_COUNT]) -> Result<(Predict
 pub fn predict_posture(goal: &PostureGoal) -> Result<PredictedPosture> {
     let mut best: Option<PredictedPosture> = None;
     for g in GUESSES {
-        let (cand, violation) = solve_from(goal, &g)?;
+        let (cand, violation) = solve_from(goal, &g, false)?;
+        if best
+            .as_ref()
+            .is_none_or(|b| better(goal, &cand, violation, b))
+        {
+            best = Some(cand);
+        }
+    }
+    Ok(best.expect("at least one guess"))
+}
+
+/// Optimality tolerance of a via posture (see [`predict_via_posture`]).
+const VIA_OPTIMALITY: f64 = 1e-3;
+
+/// A posture for a starting guess to pass through: the first of [`GUESSES`] whose solve
+/// succeeds, to a loose optimality tolerance ([`VIA_OPTIMALITY`]); else, as
+/// [`predict_posture`], the best of them. A guess needs a feasible posture near the least
+/// effort, not the optimum to six digits, and not the best of three local optima.
+pub fn predict_via_posture(goal: &PostureGoal) -> Result<PredictedPosture> {
+    let mut best: Option<PredictedPosture> = None;
+    for g in GUESSES {
+        let (cand, violation) = solve_from(goal, &g, true)?;
+        if cand.status == SqpStatus::Solved {
+            return Ok(cand);
+        }
         if best
             .as_ref()
             .is_none_or(|b| better(goal, &cand, violation, b))
