@@ -33,6 +33,9 @@ impl StrengthFunction for StrengthModel {
     }
 }
 
+/// Joint angles [rad], in [`JointId::ALL`] order.
+type Angles = [f64; JOINT_COUNT];
+
 /// Which solver plans the motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverKind {
@@ -389,7 +392,7 @@ pub(crate) fn plan_task_with_dp(
     // asks for it (the first usually solves), and each via posture is predicted once (the
     // paths share points).
     let paths = via_paths(task, options.problem.clearance_m);
-    let mut memo: Vec<((f64, f64), Option<[f64; JOINT_COUNT]>)> = Vec::new();
+    let mut memo: Vec<((f64, f64), Option<Angles>)> = Vec::new();
     let mut via_posture = |centre: (f64, f64)| {
         if let Some((_, q)) = memo.iter().find(|(c, _)| *c == centre) {
             return Ok(*q);
@@ -401,7 +404,7 @@ pub(crate) fn plan_task_with_dp(
     };
     let mut next_path = 0;
     let mut blend_made = false;
-    let mut next_guess = || -> Result<Option<(Vec<f64>, Vec<([f64; JOINT_COUNT], f64)>)>> {
+    let mut next_guess = || -> Result<Option<(Vec<f64>, Vec<(Angles, f64)>)>> {
         while next_path < paths.len() {
             let points = &paths[next_path];
             next_path += 1;
