@@ -6,7 +6,7 @@ use crate::check::report::{Check, CheckReport, JointFigures};
 use crate::check::tolerances::Tolerances;
 use crate::error::{Error, Result};
 use crate::export::{to_mjcf, FootMount, MjcfOptions};
-use crate::plan::read::{PlanFrame, PlanInput};
+use crate::plan::read::{interp, PlanInput};
 use crate::sim::playback::{task_mjcf, track_mjcf_observed, PlaybackOptions, SimRow};
 use crate::sim::Engine;
 
@@ -52,18 +52,6 @@ const FOOT: [&str; 2] = ["heel", "toe"];
 /// How far in time [s] the simulated centre of pressure may lag or lead the plan's: a few
 /// times the foot contacts' 4 ms time constant (see [`crate::export::mjcf`]).
 pub const CONTACT_LAG_S: f64 = 0.01;
-
-/// Linear interpolation of an optional per-frame value at `t`.
-fn interp(frames: &[PlanFrame], t: f64, get: impl Fn(&PlanFrame) -> Option<f64>) -> Option<f64> {
-    let n = frames.len();
-    let i = frames
-        .partition_point(|f| f.t <= t)
-        .saturating_sub(1)
-        .min(n - 2);
-    let (a, b) = (&frames[i], &frames[i + 1]);
-    let s = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
-    Some(get(a)? * (1.0 - s) + get(b)? * s)
-}
 
 /// The resting geom of a station: its surface slab, the floor, or none for a held station.
 fn resting_geom(st: &crate::task::Station, slab: &'static str) -> Option<&'static str> {
@@ -296,7 +284,7 @@ pub fn check_plan(
                 Some(c) => (-10..=10)
                     .map(|i| {
                         let tau = t + CONTACT_LAG_S * f64::from(i) / 10.0;
-                        let p = interp(frames, tau, |f| f.cop_x).unwrap_or(f64::NAN);
+                        let p = interp(frames, tau, |f| f.cop_x.unwrap_or(f64::NAN));
                         (c - p).abs()
                     })
                     .fold(f64::INFINITY, f64::min),
@@ -401,8 +389,8 @@ pub fn check_plan(
     if frames.iter().all(|f| f.com.is_some()) {
         let (mut worst, mut at) = (0.0_f64, 0.0);
         for (k, &t) in smp.t.iter().enumerate() {
-            let px = interp(frames, t, |f| f.com.map(|c| c[0])).unwrap_or(f64::NAN);
-            let pz = interp(frames, t, |f| f.com.map(|c| c[1])).unwrap_or(f64::NAN);
+            let px = interp(frames, t, |f| f.com.map_or(f64::NAN, |c| c[0]));
+            let pz = interp(frames, t, |f| f.com.map_or(f64::NAN, |c| c[1]));
             let d = (smp.com[k][0] - px).hypot(smp.com[k][1] - pz);
             if !(d <= worst) {
                 (worst, at) = (d, t);
@@ -515,7 +503,7 @@ pub fn check_plan(
         util = [0.0; JOINT_COUNT];
         for (k, &t) in smp.t.iter().enumerate() {
             for j in 0..JOINT_COUNT {
-                let s = interp(frames, t, |f| f.strength.map(|s| s[j])).unwrap_or(f64::NAN);
+                let s = interp(frames, t, |f| f.strength.map_or(f64::NAN, |s| s[j]));
                 let u = smp.tau_applied[k][j].abs() / s;
                 if !(u <= util[j]) {
                     (util[j], util_at[j]) = (u, t);

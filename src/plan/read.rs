@@ -73,6 +73,22 @@ struct RawPlan {
     frames: Vec<PlanFrame>,
 }
 
+/// Linear interpolation of a per-frame value at `t` [s] (clamped to the frames); a value
+/// missing from a frame is NaN, and so is the interpolation beside it.
+pub fn interp(frames: &[PlanFrame], t: f64, get: impl Fn(&PlanFrame) -> f64) -> f64 {
+    let n = frames.len();
+    if n == 1 {
+        return get(&frames[0]);
+    }
+    let i = frames
+        .partition_point(|f| f.t <= t)
+        .saturating_sub(1)
+        .min(n - 2);
+    let (a, b) = (&frames[i], &frames[i + 1]);
+    let s = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+    get(a) * (1.0 - s) + get(b) * s
+}
+
 /// Reads and checks `path`.
 pub fn read_plan(path: &Path) -> Result<PlanInput> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;

@@ -3,7 +3,7 @@
 
 use crate::body::{JointId, JOINT_COUNT};
 use crate::plan::limits::JointLimits;
-use crate::plan::read::PlanFrame;
+use crate::plan::read::{interp, PlanFrame};
 use crate::report::figure::{colour, Chart, HLine, Series};
 use crate::report::SimTrace;
 
@@ -11,21 +11,6 @@ use crate::report::SimTrace;
 pub const CHART_SIZE: (f64, f64) = (380.0, 240.0);
 /// Most points drawn of a simulated curve.
 pub const MAX_SIM_POINTS: usize = 400;
-
-/// Linear interpolation of a per-frame value at `t` [s] (clamped to the frames).
-pub fn interp(frames: &[PlanFrame], t: f64, get: impl Fn(&PlanFrame) -> f64) -> f64 {
-    let n = frames.len();
-    if n == 1 {
-        return get(&frames[0]);
-    }
-    let i = frames
-        .partition_point(|f| f.t <= t)
-        .saturating_sub(1)
-        .min(n - 2);
-    let (a, b) = (&frames[i], &frames[i + 1]);
-    let s = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
-    get(a) * (1.0 - s) + get(b) * s
-}
 
 /// The three charts of joint `j`: angle, torque against strength, utilisation.
 pub fn joint_charts(

@@ -514,9 +514,9 @@ pub fn solve_sqp(
             ));
         }
         let s: Vec<f64> = x_new.iter().zip(&x).map(|(a, b)| a - b).collect();
-        let g_old = lagrangian_gradient(&ev, &lambda);
+        // `grad_l` is the Lagrangian's gradient at the old point with these multipliers.
         let g_new = lagrangian_gradient(&ev_new, &lambda);
-        let y: Vec<f64> = g_new.iter().zip(&g_old).map(|(a, b)| a - b).collect();
+        let y: Vec<f64> = g_new.iter().zip(&grad_l).map(|(a, b)| a - b).collect();
         short_steps = if alpha < SHORT_STEP {
             short_steps + 1
         } else {
