@@ -89,7 +89,7 @@ impl Default for ProblemSettings {
         ProblemSettings {
             clearance_m: 0.02,
             contact_window_fraction: 0.1,
-            balance_margin_m: 0.02,
+            balance_margin_m: 0.025,
             balance: BalanceCriterion::CentreOfPressure,
             gate_width_m: 0.005,
             phase: Phase::Full,
