@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use liftsim::app::batch::{run_batch_command, run_merge_command};
 use liftsim::app::compare::{run_compare, CompareArgs};
 use liftsim::app::demo::run_demo;
+use liftsim::app::diagnosis_text::diagnosis_lines;
 use liftsim::app::model_export::{build_scene, write_models, ModelFormat};
 use liftsim::app::niosh_report::{niosh_line, run_niosh};
 use liftsim::app::report::run_report;
@@ -18,6 +19,7 @@ use liftsim::body::BodyModel;
 use liftsim::check::{run_check, CheckOptions};
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
+use liftsim::plan::suggest::plan_task_with_suggestions;
 use liftsim::sim::playback::ContactSet;
 use liftsim::task::Task;
 use liftsim::Error;
@@ -88,6 +90,10 @@ enum Command {
         /// 0.1; 0 is the paper's objective alone).
         #[arg(long, value_name = "W")]
         discomfort_weight: Option<f64>,
+        /// For a lift that does not plan, skip the search for the smallest change of one task
+        /// variable that makes it feasible (the diagnosis then says only what blocks it).
+        #[arg(long)]
+        no_suggest: bool,
         /// Output folder.
         #[arg(
             short = 'o',
@@ -250,6 +256,7 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             static_strength,
             constant_strength,
             discomfort_weight,
+            no_suggest,
             out,
         } => {
             let mut options = PlanOptions {
@@ -271,7 +278,12 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             }
             let task_path = task;
             let task = Task::from_file(&task_path)?;
-            let plan = plan_task(&task, &options).map_err(|e| e.in_file(&task_path))?;
+            let plan = if no_suggest {
+                plan_task(&task, &options)
+            } else {
+                plan_task_with_suggestions(&task, &options)
+            }
+            .map_err(|e| e.in_file(&task_path))?;
             let files = write_plan(&plan, &out)?;
             emit(&format!(
                 "{}: status {}{}, objective {:.4} s, {} iterations, {:.2} s\n",
@@ -291,6 +303,9 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             ));
             for note in &plan.posture_notes {
                 emit(&format!("note: {note}\n"));
+            }
+            if let Some(d) = &plan.diagnosis {
+                emit(&diagnosis_lines(d));
             }
             emit(&format!("{}\n", niosh_line(&plan.task)));
             for f in files {

@@ -52,7 +52,7 @@ DEGREE = 8
 # liftsim's ProblemSettings defaults and constants of src/plan/problem.rs and collision.rs.
 CLEARANCE_M = 0.02
 CONTACT_WINDOW_FRACTION = 0.1
-BALANCE_MARGIN_M = 0.02
+BALANCE_MARGIN_M = 0.025
 RESTING_CONTACT_TOLERANCE_M = 0.001
 RESTING_FOOT_CLEARANCE_M = 0.01
 LENGTH_SCALE_M = 0.01

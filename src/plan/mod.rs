@@ -2,6 +2,7 @@
 //! objective and named constraints, and the solvers.
 
 pub mod collision;
+pub mod diagnosis;
 pub mod dp;
 pub mod files;
 pub mod initial_guess;
@@ -12,5 +13,7 @@ pub mod posture;
 pub mod problem;
 pub mod read;
 pub mod sqp;
+pub mod suggest;
+pub mod task_change;
 pub mod two_phase;
 pub mod workstation;

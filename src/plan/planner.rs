@@ -8,6 +8,7 @@ use crate::body::{BodyModel, JointId, JOINT_COUNT};
 use crate::dynamics::HeldLoad;
 use crate::error::{Error, Result};
 use crate::plan::collision::Slab;
+use crate::plan::diagnosis::{diagnose_solve, Cause, Diagnosis};
 use crate::plan::dp::{solve_dp, DpResult, DpSettings};
 use crate::plan::initial_guess::{motion_through, via_paths};
 use crate::plan::limits::joint_limits;
@@ -160,6 +161,9 @@ pub struct Plan {
     pub posture_notes: Vec<String>,
     /// Weight of the discomfort rate in the objective [-] (0: the paper's objective alone).
     pub discomfort_weight: f64,
+    /// Why the lift did not plan, for a plan that did not solve (see
+    /// [`crate::plan::diagnosis`]); `None` for a solved plan.
+    pub diagnosis: Option<Diagnosis>,
 }
 
 impl Plan {
@@ -219,19 +223,13 @@ fn given(map: &Option<std::collections::BTreeMap<String, f64>>) -> Option<[f64; 
     }))
 }
 
-fn failed_plan(
-    task: Task,
-    options: &PlanOptions,
-    status: &str,
-    detail: String,
-    started: Instant,
-) -> Plan {
+fn failed_plan(task: Task, options: &PlanOptions, diagnosis: Diagnosis, started: Instant) -> Plan {
     Plan {
         task,
         solver: options.solver.name().into(),
         strength_model: options.strength_name().into(),
-        status: status.into(),
-        status_detail: Some(detail),
+        status: "infeasible".into(),
+        status_detail: Some(diagnosis.summary.clone()),
         objective: f64::NAN,
         objective_per_joint: [f64::NAN; JOINT_COUNT],
         iterations: 0,
@@ -243,54 +241,8 @@ fn failed_plan(
         start_coefficients: [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
         posture_notes: Vec::new(),
         discomfort_weight: options.problem.discomfort_weight,
+        diagnosis: Some(diagnosis),
     }
-}
-
-/// The binding constraint of an infeasible solve in physical units (angles in degrees): its
-/// worst value, when, its limit and by how much it is past it, from the plan's constraint
-/// report; the solver's scaled figure only when the family is not in the report.
-fn describe_infeasible(constraint: &str, violation: f64, report: &[ConstraintReport]) -> String {
-    let family = constraint.split(" at t = ").next().unwrap_or(constraint);
-    let Some(r) = report.iter().find(|r| r.name == family) else {
-        return format!("cannot satisfy {constraint} (violated by {violation:.3e}, scaled)");
-    };
-    let (scale, unit) = match r.unit {
-        "rad" => (180.0 / std::f64::consts::PI, "deg"),
-        "rad/s" => (180.0 / std::f64::consts::PI, "deg/s"),
-        "rad/s^2" => (180.0 / std::f64::consts::PI, "deg/s^2"),
-        "rad/s^3" => (180.0 / std::f64::consts::PI, "deg/s^3"),
-        u => (1.0, u),
-    };
-    let (worst, limit) = (r.worst * scale, r.limit * scale);
-    if unit == "tau/S" {
-        return format!(
-            "cannot satisfy {family}: the torque would need {:.0} % of the joint's strength at \
-             t = {:.3} s",
-            100.0 * worst.abs(),
-            r.at_t_s
-        );
-    }
-    let past = if r.upper {
-        worst - limit
-    } else {
-        limit - worst
-    };
-    let num = |v: f64| {
-        if v.abs() >= 100.0 {
-            format!("{v:.0}")
-        } else {
-            format!("{v:.3}")
-        }
-    };
-    format!(
-        "cannot satisfy {family}: {} {unit} at t = {:.3} s against its {} limit of {} {unit}, \
-         {} {unit} past it",
-        num(worst),
-        r.at_t_s,
-        if r.upper { "upper" } else { "lower" },
-        num(limit),
-        num(past)
-    )
 }
 
 /// What a given posture broke, in words, from its posture constraint families.
@@ -373,8 +325,7 @@ pub(crate) fn plan_task_with_dp(
         return Ok(failed_plan(
             task.clone(),
             options,
-            "infeasible",
-            problem,
+            Diagnosis::from_words(Cause::Workstation, problem),
             started,
         ));
     }
@@ -501,8 +452,7 @@ fn plan_with_preference(
             return Ok(failed_plan(
                 resolved,
                 options,
-                "infeasible",
-                detail,
+                Diagnosis::from_words(Cause::Posture, detail),
                 started,
             ))
         }
@@ -519,8 +469,7 @@ fn plan_with_preference(
             return Ok(failed_plan(
                 resolved,
                 options,
-                "infeasible",
-                detail,
+                Diagnosis::from_words(Cause::Posture, detail),
                 started,
             ))
         }
@@ -643,22 +592,20 @@ fn plan_with_preference(
         }
     }
     let motion = Motion::new(basis, initial, final_, result.x.clone())?;
-    let (status, detail) = match &result.status {
-        SqpStatus::Solved => ("solved", None),
-        SqpStatus::Infeasible {
-            constraint,
-            violation,
-        } => (
-            "infeasible",
-            Some(describe_infeasible(constraint, *violation, &constraints)),
-        ),
+    let (status, detail, binding) = match &result.status {
+        SqpStatus::Solved => ("solved", None, None),
+        SqpStatus::Infeasible { constraint, .. } => {
+            let family = constraint.split(" at t = ").next().unwrap_or(constraint);
+            ("infeasible", None, Some(family.to_string()))
+        }
         SqpStatus::MaxIterations => (
             "max_iterations",
             Some(format!("{} iterations", result.iterations)),
+            None,
         ),
-        SqpStatus::NumericalError(m) => ("numerical_error", Some(m.clone())),
+        SqpStatus::NumericalError(m) => ("numerical_error", Some(m.clone()), None),
     };
-    let plan = Plan {
+    let mut plan = Plan {
         task: resolved,
         solver: options.solver.name().into(),
         strength_model: options.strength_name().into(),
@@ -685,7 +632,23 @@ fn plan_with_preference(
         },
         posture_notes,
         discomfort_weight: options.problem.discomfort_weight,
+        diagnosis: None,
     };
+    if !plan.is_solved() {
+        let diagnosis = diagnose_solve(&plan, binding.as_deref());
+        if let Some(family) = &binding {
+            let words = match diagnosis.limits.first() {
+                Some(l) if &l.constraint == family => format!(": {}", l.words),
+                _ => String::new(),
+            };
+            let d = format!("cannot satisfy {family}{words}");
+            plan.status_detail = Some(match &dp_run {
+                Some(r) => format!("{d}; {}", r.summary()),
+                None => d,
+            });
+        }
+        plan.diagnosis = Some(diagnosis);
+    }
     *dp_out = dp_run;
     Ok(plan)
 }

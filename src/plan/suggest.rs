@@ -1,0 +1,238 @@
+//! The smallest change of one task variable that makes an infeasible lift feasible, found by
+//! the planner itself: for each variable that can relax the binding limit, tasks changed by
+//! growing steps are planned until one solves, and the boundary between the last failing and
+//! the first solving value is then bisected to the variable's resolution. Every suggested value
+//! was planned and solved.
+
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::error::Result;
+use crate::plan::diagnosis::{Cause, Diagnosis};
+use crate::plan::planner::{plan_task, Plan, PlanOptions};
+use crate::plan::task_change::{TaskChange, TaskVariable};
+use crate::task::Task;
+
+/// How many changed tasks a search may plan in all: about 20 s on a slow machine for a task
+/// that no nearby change rescues.
+pub const MAX_PROBES: usize = 48;
+
+/// A search stops stepping a variable once its steps are this many times larger than the
+/// smallest change found so far: it could only add a larger alternative.
+const ALTERNATIVE_SIZE_RATIO: f64 = 3.0;
+
+/// A direction in which a variable may relax a limit: the variable and the sign of its change.
+type Direction = (TaskVariable, f64);
+
+/// The directions worth trying for a cause, most promising first.
+fn directions(cause: Cause) -> Vec<Direction> {
+    use TaskVariable::*;
+    let nearer_lower = [
+        (OriginDistance, -1.0),
+        (DestinationDistance, -1.0),
+        (DestinationHeight, -1.0),
+        (OriginHeight, 1.0),
+    ];
+    let both_ways = [
+        (OriginDistance, -1.0),
+        (OriginDistance, 1.0),
+        (DestinationDistance, -1.0),
+        (DestinationDistance, 1.0),
+        (DestinationHeight, -1.0),
+        (DestinationHeight, 1.0),
+        (OriginHeight, 1.0),
+    ];
+    match cause {
+        Cause::Speed | Cause::Convergence => vec![(Duration, 1.0), (Load, -1.0)],
+        Cause::Strength | Cause::Balance => {
+            let mut d = vec![(Load, -1.0), (Duration, 1.0)];
+            d.extend(nearer_lower);
+            d
+        }
+        Cause::RangeOfMotion | Cause::Clearance | Cause::Posture | Cause::Workstation => {
+            let mut d = both_ways.to_vec();
+            d.push((Load, -1.0));
+            d
+        }
+    }
+}
+
+/// The values tried in a direction, growing, before bisection [unit].
+fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
+    let v = variable.value(task);
+    let raw: Vec<f64> = match variable {
+        TaskVariable::Load => [0.1, 0.25, 0.5, 0.75].iter().map(|f| v * (1.0 - f)).collect(),
+        TaskVariable::Duration => [0.1, 0.25, 0.5, 1.0, 2.0]
+            .iter()
+            .map(|f| v * (1.0 + f))
+            .collect(),
+        TaskVariable::OriginDistance | TaskVariable::DestinationDistance => [0.03, 0.08, 0.15, 0.3]
+            .iter()
+            .map(|d| v + sign * d)
+            .collect(),
+        TaskVariable::OriginHeight | TaskVariable::DestinationHeight => [0.05, 0.1, 0.2, 0.4]
+            .iter()
+            .map(|d| v + sign * d)
+            .collect(),
+    };
+    let res = variable.resolution();
+    raw.into_iter()
+        .map(|x| (x / res).round() * res)
+        .filter(|x| (x - v) * sign > 0.5 * res)
+        .collect()
+}
+
+/// Shared state of one search: the probe budget and the smallest change found so far.
+struct Search {
+    probes: AtomicUsize,
+    best_size_bits: AtomicU64,
+}
+
+impl Search {
+    fn best_size(&self) -> f64 {
+        f64::from_bits(self.best_size_bits.load(Ordering::Relaxed))
+    }
+
+    fn offer(&self, size: f64) {
+        let _ = self
+            .best_size_bits
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |b| {
+                (size < f64::from_bits(b)).then_some(size.to_bits())
+            });
+    }
+
+    /// Plans `task` if the budget allows: `None` when it is spent.
+    fn probe(&self, task: &Task, options: &PlanOptions) -> Option<bool> {
+        if self.probes.fetch_add(1, Ordering::Relaxed) >= MAX_PROBES {
+            return None;
+        }
+        Some(plan_task(task, options).is_ok_and(|p| p.is_solved()))
+    }
+}
+
+/// The smallest verified change in one direction, if any within its steps and the budget.
+fn search_direction(
+    task: &Task,
+    options: &PlanOptions,
+    direction: Direction,
+    search: &Search,
+) -> Option<TaskChange> {
+    let (variable, _) = direction;
+    let from = variable.value(task);
+    let change = |to: f64| TaskChange {
+        variable,
+        from,
+        to,
+        verified: true,
+    };
+    let admissible = |to: f64| {
+        let t = variable.with_value(task, to);
+        t.validate().is_ok() && crate::plan::limits::task_model(&t).is_ok()
+    };
+    let mut failing = from;
+    let mut solving = None;
+    for to in steps(task, direction) {
+        if change(to).size(task) > ALTERNATIVE_SIZE_RATIO * search.best_size() {
+            return None;
+        }
+        if !admissible(to) {
+            break;
+        }
+        if search.probe(&variable.with_value(task, to), options)? {
+            solving = Some(to);
+            break;
+        }
+        failing = to;
+    }
+    let mut solving = solving?;
+    // Bisect to the resolution: `failing` fails (or is the task's own value), `solving` solves.
+    let res = variable.resolution();
+    while (solving - failing).abs() > 1.5 * res {
+        let mid = ((0.5 * (failing + solving)) / res).round() * res;
+        if (mid - failing).abs() < 0.5 * res || (mid - solving).abs() < 0.5 * res {
+            break;
+        }
+        match search.probe(&variable.with_value(task, mid), options) {
+            Some(true) => solving = mid,
+            Some(false) => failing = mid,
+            None => break,
+        }
+    }
+    let found = change(solving);
+    search.offer(found.size(task));
+    Some(found)
+}
+
+/// Fills `diagnosis.change`, `alternatives` and `search` for `task`, which did not plan with
+/// `options`: every direction that can relax its cause, searched in parallel.
+pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagnosis) {
+    let started = Instant::now();
+    let search = Search {
+        probes: AtomicUsize::new(0),
+        best_size_bits: AtomicU64::new(f64::INFINITY.to_bits()),
+    };
+    // A geometric refusal carries its own change: verify it first.
+    if let Some(c) = diagnosis.change.filter(|c| !c.verified) {
+        if search.probe(&c.apply(task), options) == Some(true) {
+            diagnosis.change = Some(TaskChange {
+                verified: true,
+                ..c
+            });
+            diagnosis.search = format!(
+                "the change was planned and solved in {:.1} s",
+                started.elapsed().as_secs_f64()
+            );
+            return;
+        }
+    }
+    let dirs = directions(diagnosis.cause);
+    let mut found: Vec<TaskChange> = dirs
+        .par_iter()
+        .filter_map(|&d| search_direction(task, options, d, &search))
+        .collect();
+    found.sort_by(|a, b| a.size(task).total_cmp(&b.size(task)));
+    found.dedup_by(|a, b| a.variable == b.variable);
+    let probes = search.probes.load(Ordering::Relaxed).min(MAX_PROBES);
+    let tried: Vec<&str> = {
+        let mut v: Vec<&str> = dirs.iter().map(|(var, _)| var.key()).collect();
+        v.dedup();
+        v
+    };
+    diagnosis.search = format!(
+        "{probes} changed tasks planned in {:.1} s, varying {}{}",
+        started.elapsed().as_secs_f64(),
+        tried.join(", "),
+        if found.is_empty() {
+            format!(
+                "; none within the steps tried made the lift feasible (load down to a quarter, \
+                 time up to three times, places up to 0.3 m and heights up to 0.4 m{})",
+                if probes >= MAX_PROBES {
+                    format!(", and the search stopped at its limit of {MAX_PROBES} plans")
+                } else {
+                    String::new()
+                }
+            )
+        } else {
+            String::new()
+        }
+    );
+    let mut it = found.into_iter();
+    if let Some(first) = it.next() {
+        // A geometric change that did not solve stays as the first alternative.
+        let unverified = diagnosis.change.take();
+        diagnosis.change = Some(first);
+        diagnosis.alternatives = it.chain(unverified).collect();
+    }
+}
+
+/// [`plan_task`], and for a plan that did not solve, its diagnosis completed with the smallest
+/// change that makes the task feasible ([`suggest_changes`]).
+pub fn plan_task_with_suggestions(task: &Task, options: &PlanOptions) -> Result<Plan> {
+    let mut plan = plan_task(task, options)?;
+    if let Some(d) = plan.diagnosis.as_mut() {
+        suggest_changes(task, options, d);
+    }
+    Ok(plan)
+}
