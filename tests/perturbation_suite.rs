@@ -13,6 +13,7 @@ use liftsim::check::{check_plan, CheckOptions, Tolerances};
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
 use liftsim::plan::read::read_plan;
+use liftsim::plan::suggest::suggest_changes;
 use liftsim::body::subject::Sex;
 use liftsim::task::Task;
 
@@ -63,6 +64,7 @@ fn shipped_tasks() -> Vec<(String, Task)> {
 /// One case's outcome.
 struct Outcome {
     case: String,
+    task: Task,
     plan: Plan,
     /// The failing checks of a solved plan (empty when it passed or did not solve).
     failing: Vec<String>,
@@ -92,6 +94,7 @@ fn run_case(case: String, task: &Task, dir: &Path) -> Outcome {
     }
     Outcome {
         case,
+        task: task.clone(),
         plan,
         failing,
     }
@@ -143,6 +146,28 @@ fn small_changes_of_the_shipped_tasks_still_plan_and_pass_check() {
         }
     }
     let _ = std::fs::remove_dir_all(&root);
+    // Every case that does not pass is a plan that did not solve (a solved plan that fails the
+    // check is the planner's error), and its diagnosis carries a change that, applied, solves.
+    let mut undiagnosed = Vec::new();
+    for (_, o) in outcomes.iter().filter(|(_, o)| !o.passed()) {
+        if o.plan.is_solved() {
+            undiagnosed.push(format!("{}: solved but fails check", o.case));
+            continue;
+        }
+        let mut d = o.plan.diagnosis.clone().expect("a plan that did not solve has a diagnosis");
+        suggest_changes(&o.task, &PlanOptions::default(), &mut d);
+        println!("  diagnosis of {}: {}", o.case, d.one_line());
+        match d.change {
+            Some(c) => {
+                let changed = plan_task(&c.apply(&o.task), &PlanOptions::default()).unwrap();
+                if !changed.is_solved() {
+                    undiagnosed.push(format!("{}: the change '{}' does not solve", o.case, c.words()));
+                }
+            }
+            None => undiagnosed.push(format!("{}: no change found ({})", o.case, d.search)),
+        }
+    }
+    assert!(undiagnosed.is_empty(), "{undiagnosed:#?}");
     assert!(
         passed as f64 >= REQUIRED_SHARE * total as f64,
         "only {passed} of {total} perturbed tasks solved and passed check (at least {:.0} % \
