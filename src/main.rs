@@ -178,6 +178,11 @@ enum Command {
         /// Merge the summaries of these batch output folders into OUT (no task is run).
         #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["tasks", "jobs", "shard"])]
         merge: Vec<PathBuf>,
+        /// For each task that does not plan, also search for the smallest change of one task
+        /// variable that makes it feasible (seconds per such task); every row has its
+        /// diagnosis in words either way.
+        #[arg(long, conflicts_with = "merge")]
+        suggest: bool,
     },
     /// Expand a sweep file (population x task variables, TOML) into a JSON-lines tasks file for
     /// `liftsim batch`.
@@ -357,8 +362,15 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             jobs,
             shard,
             merge,
+            suggest,
         } => match tasks {
-            Some(tasks) => emit(&run_batch_command(&tasks, &out, jobs, shard.as_deref())?),
+            Some(tasks) => emit(&run_batch_command(
+                &tasks,
+                &out,
+                jobs,
+                shard.as_deref(),
+                suggest,
+            )?),
             None => emit(&run_merge_command(&merge, &out)?),
         },
         Command::Sweep { spec, out } => emit(&run_sweep(&spec, &out)?),

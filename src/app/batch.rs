@@ -13,10 +13,12 @@ pub fn run_batch_command(
     out: &Path,
     jobs: Option<usize>,
     shard: Option<&str>,
+    suggest_changes: bool,
 ) -> Result<String> {
     let options = BatchOptions {
         jobs,
         shard: shard.map(Shard::parse).transpose()?,
+        suggest_changes,
         ..BatchOptions::default()
     };
     let o = run_batch(tasks, out, &options)?;
@@ -24,9 +26,15 @@ pub fn run_batch_command(
         .shard
         .map(|s| format!(" (shard {} of {} tasks)", s.label(), o.tasks_total))
         .unwrap_or_default();
+    let causes = if o.by_cause.is_empty() {
+        String::new()
+    } else {
+        let v: Vec<String> = o.by_cause.iter().map(|(c, n)| format!("{c} {n}")).collect();
+        format!("did not plan, by cause: {}\n", v.join(", "))
+    };
     Ok(format!(
         "batch: {} tasks{shard_text}: {} run now, {} already done; {} solved and passed every \
-         check, {} errors; {:.1} s\n{}\n{}\n",
+         check, {} errors; {:.1} s\n{causes}{}\n{}\n",
         o.tasks_in_shard,
         o.ran,
         o.skipped,

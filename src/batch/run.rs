@@ -26,6 +26,7 @@ use crate::niosh::{lifting_index, RiskBand};
 use crate::output::write_atomic;
 use crate::plan::files::write_plan;
 use crate::plan::planner::{plan_task, Plan, PlanOptions};
+use crate::plan::suggest::plan_task_with_suggestions;
 use crate::task::Task;
 
 /// How to run a batch.
@@ -37,6 +38,9 @@ pub struct BatchOptions {
     pub shard: Option<Shard>,
     /// Planner options for every task (default: sqp).
     pub plan: PlanOptions,
+    /// For each task that does not plan, search for the smallest change of one task variable
+    /// that makes it feasible ([`crate::plan::suggest`]; seconds per such task; default off).
+    pub suggest_changes: bool,
 }
 
 /// What a batch run did.
@@ -54,6 +58,9 @@ pub struct BatchOutcome {
     pub passed: usize,
     /// Rows whose status or check is `error`.
     pub errors: usize,
+    /// Rows (of the shard) whose plan did not solve, by diagnosis cause (`unknown` for rows
+    /// written before diagnoses), in the causes' name order.
+    pub by_cause: std::collections::BTreeMap<String, usize>,
     /// Wall time of this run [s].
     pub wall_time_s: f64,
     /// `summary.jsonl` and `summary.csv`.
@@ -106,7 +113,7 @@ pub fn run_batch(tasks_path: &Path, out: &Path, options: &BatchOptions) -> Resul
         pending
             .par_iter()
             .map(|t| {
-                let row = run_guarded(t, &task_dir(out, &t.id), &options.plan);
+                let row = run_guarded(t, &task_dir(out, &t.id), options);
                 write_marker(&task_dir(out, &t.id), &row)?;
                 appender
                     .lock()
@@ -137,6 +144,14 @@ pub fn run_batch(tasks_path: &Path, out: &Path, options: &BatchOptions) -> Resul
             .iter()
             .filter(|r| r.status == "error" || r.check == "error")
             .count(),
+        by_cause: rows
+            .iter()
+            .filter(|r| r.status != "solved" && r.status != "error")
+            .fold(Default::default(), |mut m, r| {
+                *m.entry(r.cause.clone().unwrap_or_else(|| "unknown".into()))
+                    .or_insert(0) += 1;
+                m
+            }),
         wall_time_s: started.elapsed().as_secs_f64(),
         summaries,
     })
@@ -148,8 +163,8 @@ pub fn task_dir(out: &Path, id: &str) -> PathBuf {
 }
 
 /// [`run_task`], with a panic turned into the task's error row: one task cannot stop the batch.
-fn run_guarded(t: &BatchTask, dir: &Path, plan_options: &PlanOptions) -> SummaryRow {
-    catch_unwind(AssertUnwindSafe(|| run_task(t, dir, plan_options))).unwrap_or_else(|panic| {
+fn run_guarded(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
+    catch_unwind(AssertUnwindSafe(|| run_task(t, dir, options))).unwrap_or_else(|panic| {
         let what = panic
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
@@ -166,7 +181,8 @@ fn run_guarded(t: &BatchTask, dir: &Path, plan_options: &PlanOptions) -> Summary
 }
 
 /// Plans, writes, checks and scores one task; every failure is recorded in the row.
-fn run_task(t: &BatchTask, dir: &Path, plan_options: &PlanOptions) -> SummaryRow {
+fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
+    let plan_options = &options.plan;
     let error_row =
         |message: String| SummaryRow::error(t.index, &t.id, t.name(), &t.fingerprint, message);
     let task = match &t.task {
@@ -179,7 +195,12 @@ fn run_task(t: &BatchTask, dir: &Path, plan_options: &PlanOptions) -> SummaryRow
     }
     let niosh = lifting_index(task);
     let plan_started = Instant::now();
-    let plan = match plan_task(task, plan_options).and_then(|p| write_plan(&p, dir).map(|_| p)) {
+    let planned = if options.suggest_changes {
+        plan_task_with_suggestions(task, plan_options)
+    } else {
+        plan_task(task, plan_options)
+    };
+    let plan = match planned.and_then(|p| write_plan(&p, dir).map(|_| p)) {
         Ok(p) => p,
         Err(e) => return error_row(format!("{}: {e}", t.origin)),
     };
@@ -199,6 +220,13 @@ fn run_task(t: &BatchTask, dir: &Path, plan_options: &PlanOptions) -> SummaryRow
         check_time_s: 0.0,
         error: niosh.err().map(|e| format!("lifting index: {e}")),
         fingerprint: t.fingerprint.clone(),
+        cause: plan.diagnosis.as_ref().map(|d| d.cause.name().to_string()),
+        diagnosis: plan.diagnosis.as_ref().map(|d| d.summary.clone()),
+        suggested_change: plan
+            .diagnosis
+            .as_ref()
+            .and_then(|d| d.change.as_ref())
+            .map(|c| c.words()),
     };
     if !plan.is_solved() {
         if let Some(d) = &plan.status_detail {

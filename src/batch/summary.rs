@@ -60,6 +60,17 @@ pub struct SummaryRow {
     pub error: Option<String>,
     /// Fingerprint of the task's text when it ran (see [`crate::batch::fingerprint`]).
     pub fingerprint: String,
+    /// For a plan that did not solve: the kind of limit that blocks it (plan.json's
+    /// `diagnosis.cause`: `workstation`, `posture`, `strength`, `balance`, ...).
+    #[serde(default)]
+    pub cause: Option<String>,
+    /// For a plan that did not solve: what blocks it, in words (`diagnosis.summary`).
+    #[serde(default)]
+    pub diagnosis: Option<String>,
+    /// The change of one task variable that makes it feasible, in words, when the batch ran
+    /// with `--suggest` and one was found.
+    #[serde(default)]
+    pub suggested_change: Option<String>,
 }
 
 /// A finite number, else `None`.
@@ -85,6 +96,9 @@ impl SummaryRow {
             check_time_s: 0.0,
             error: Some(message),
             fingerprint: fingerprint.to_string(),
+            cause: None,
+            diagnosis: None,
+            suggested_change: None,
         }
     }
 
@@ -115,6 +129,9 @@ impl SummaryRow {
             format!("{:.3}", self.check_time_s),
             csv_field(self.error.as_deref().unwrap_or("")),
             self.fingerprint.clone(),
+            self.cause.clone().unwrap_or_default(),
+            csv_field(self.diagnosis.as_deref().unwrap_or("")),
+            csv_field(self.suggested_change.as_deref().unwrap_or("")),
         ]);
         fields.join(",")
     }
@@ -141,6 +158,9 @@ pub fn csv_header() -> String {
             "check_time_s",
             "error",
             "fingerprint",
+            "cause",
+            "diagnosis",
+            "suggested_change",
         ]
         .iter()
         .map(|s| s.to_string()),
@@ -283,6 +303,9 @@ mod tests {
             check_time_s: 0.5,
             error: None,
             fingerprint: "0123456789abcdef".into(),
+            cause: Some("strength".into()),
+            diagnosis: Some("the knee extensors would need 120 %, of their strength".into()),
+            suggested_change: None,
         }
     }
 

@@ -217,6 +217,31 @@ fn plan_section(d: &ReportData) -> String {
         m.iterations.map_or("?".into(), |i| i.to_string()),
         m.solve_time_s.map_or("?".into(), |t| format!("{t:.2}")),
     );
+    if let Some(dg) = &m.diagnosis {
+        let _ = write!(
+            h,
+            r#"<div id="diagnosis"><p><b>Why it did not plan ({}):</b> {}</p>"#,
+            esc(&dg.cause),
+            esc(&dg.summary)
+        );
+        if let Some((words, verified)) = &dg.change {
+            let _ = write!(
+                h,
+                "<p><b>To make it feasible:</b> {} ({}).</p>",
+                esc(words),
+                if *verified {
+                    "planned with the change: it solves"
+                } else {
+                    "from the workstation's geometry"
+                }
+            );
+        }
+        if !dg.alternatives.is_empty() {
+            let v: Vec<String> = dg.alternatives.iter().map(|a| esc(a)).collect();
+            let _ = write!(h, "<p>Or: {}.</p>", v.join("; or "));
+        }
+        h.push_str("</div>");
+    }
     if m.objective_per_joint.len() == JOINT_COUNT {
         let v: Vec<String> = JointId::ALL
             .iter()

@@ -74,6 +74,41 @@ pub struct PlanMeta {
     pub solve_time_s: Option<f64>,
     /// Constraint families.
     pub constraints: Vec<ConstraintRow>,
+    /// For a plan that did not solve: its diagnosis's summary, the change that makes it
+    /// feasible and the alternatives, in words (plan.json's `diagnosis`).
+    pub diagnosis: Option<DiagnosisText>,
+}
+
+/// A plan's diagnosis as the report shows it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DiagnosisText {
+    /// The kind of limit (`strength`, `balance`, ...).
+    pub cause: String,
+    /// What blocks the lift.
+    pub summary: String,
+    /// The change that makes it feasible, and whether it was planned and solved.
+    pub change: Option<(String, bool)>,
+    /// Other changes that also do.
+    pub alternatives: Vec<String>,
+}
+
+impl DiagnosisText {
+    fn from_json(v: &Value) -> Option<DiagnosisText> {
+        let s = |v: &Value, k: &str| v.get(k).and_then(Value::as_str).map(String::from);
+        let words = |c: &Value| s(c, "words");
+        Some(DiagnosisText {
+            cause: s(v, "cause").unwrap_or_default(),
+            summary: s(v, "summary")?,
+            change: v.get("change").and_then(|c| {
+                Some((words(c)?, c.get("verified").and_then(Value::as_bool) == Some(true)))
+            }),
+            alternatives: v
+                .get("alternatives")
+                .and_then(Value::as_array)
+                .map(|a| a.iter().filter_map(words).collect())
+                .unwrap_or_default(),
+        })
+    }
 }
 
 impl PlanMeta {
@@ -114,6 +149,7 @@ impl PlanMeta {
             iterations: v.get("iterations").and_then(Value::as_u64),
             solve_time_s: v.get("solve_time_s").and_then(Value::as_f64),
             constraints,
+            diagnosis: v.get("diagnosis").and_then(DiagnosisText::from_json),
         }
     }
 }
