@@ -137,6 +137,10 @@ fn predicted_start_posture_grips_the_box_on_the_floor_and_balances() {
 #[test]
 fn a_given_posture_that_misses_the_box_is_moved_to_the_nearest_one_that_holds_it() {
     let mut task = task();
+    // 12 kg, not the default's 15: that load sets the box down within millimetres of the
+    // centre of pressure's toe limit, where a start posture 2 degrees off can end the lift
+    // past it; this test is about the posture's move, not that limit.
+    task.container.mass_kg = 12.0;
     let model = BodyModel::new(&task.subject).unwrap();
     // A posture from the default plan, then moved 4 degrees at the hip: the hands leave the box.
     let planned = plan_task(&task, &PlanOptions::default()).unwrap();

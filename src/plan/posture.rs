@@ -561,6 +561,11 @@ pub fn describe_failure(status: &SqpStatus) -> String {
             "no {style} posture reaches the box (the postural index misses its bound by \
              {degrees:.1} deg of knee flexion): use style = \"free\" or raise the box"
         ),
-        _ => format!("{name} is violated by {violation:.3} (scaled)"),
+        ["forearm_angle", bound] => format!(
+            "the forearm cannot come within {degrees:.1} deg of the via point's {} angle: \
+             give the lift more room around the table's edge",
+            if *bound == "max" { "largest" } else { "smallest" }
+        ),
+        _ => format!("no posture meets {name}"),
     }
 }

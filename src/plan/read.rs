@@ -138,8 +138,9 @@ pub fn parse_plan(text: &str, path: &Path) -> Result<PlanInput> {
     let expected: Vec<&str> = JointId::ALL.iter().map(|j| j.name()).collect();
     if raw.joints != expected {
         return Err(bad(format!(
-            "field `joints` is {:?}, expected {:?} in that order",
-            raw.joints, expected
+            "field `joints` is [{}]; it must be [{}], in that order",
+            raw.joints.join(", "),
+            expected.join(", ")
         )));
     }
     let n = raw.frames.len();

@@ -33,9 +33,14 @@ pub fn expand(spec: &SweepSpec, table: &PercentileTable, spec_path: &Path) -> Re
         );
         let (Some(h), Some(m)) = (table.row(sex, sp), table.row(sex, mp)) else {
             return Err(Error::Invalid(format!(
-                "the population table has no percentile {sp} or {mp} for {}; use some of {:?}",
+                "the population table has no percentile {sp} or {mp} for {}; use some of {}",
                 sex.name(),
-                table.percentiles(sex)
+                table
+                    .percentiles(sex)
+                    .iter()
+                    .map(|k| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         };
         let age = p.age_groups[age];

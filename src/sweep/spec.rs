@@ -198,8 +198,9 @@ impl SweepSpec {
                     return Err(format!(
                         "{field} has {v}, which the population table \
                          (data/population/nhanes_2021_2023_stature_mass.csv) does not give for \
-                         {}; use some of {known:?}",
-                        sex.name()
+                         {}; use some of {}",
+                        sex.name(),
+                        known.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", ")
                     ));
                 }
             }

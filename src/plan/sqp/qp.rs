@@ -130,7 +130,23 @@ pub fn solve_elastic_qp(
     let sol = &solver.solution;
     match sol.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        other => return Err(QpFailure(format!("QP subproblem ended {other:?}"))),
+        other => {
+            let why = match other {
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                    "its linearised constraints contradict each other"
+                }
+                SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                    "it is unbounded"
+                }
+                SolverStatus::MaxIterations | SolverStatus::MaxTime => {
+                    "it did not converge in its iteration limit"
+                }
+                _ => "it ran into numerical trouble",
+            };
+            return Err(QpFailure(format!(
+                "a quadratic subproblem of the solver failed: {why}"
+            )));
+        }
     }
     Ok(QpStep {
         step: sol.x[..n].to_vec(),
