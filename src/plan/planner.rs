@@ -321,7 +321,9 @@ pub(crate) fn plan_task_with_dp(
     task.validate()?;
     let model = crate::plan::limits::task_model(task)?;
     check_reach(&model, task)?;
-    if let Some(problem) = crate::plan::workstation::workstation_problem(&model, task) {
+    if let Some(problem) =
+        crate::plan::workstation::workstation_problem(&model, task).map(|r| r.words)
+    {
         return Ok(failed_plan(
             task.clone(),
             options,
