@@ -291,7 +291,7 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             .map_err(|e| e.in_file(&task_path))?;
             let files = write_plan(&plan, &out)?;
             emit(&format!(
-                "{}: status {}{}, objective {:.4} s, {} iterations, {:.2} s\n",
+                "{}: status {}{}, {}{:.2} s\n",
                 if task.name.is_empty() {
                     "task"
                 } else {
@@ -302,8 +302,14 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
                     .as_deref()
                     .map(|d| format!(" ({d})"))
                     .unwrap_or_default(),
-                plan.objective,
-                plan.iterations,
+                if plan.objective.is_finite() {
+                    format!(
+                        "objective {:.4} s, {} iterations, ",
+                        plan.objective, plan.iterations
+                    )
+                } else {
+                    String::new()
+                },
                 plan.solve_time_s
             ));
             for note in &plan.posture_notes {

@@ -161,15 +161,6 @@ fn every_class_of_bad_input_exits_2_naming_the_problem_and_writes_nothing() {
             says: &["duration_s"],
         },
         Case {
-            class: "container out of reach",
-            file: (
-                "task.toml",
-                subst(&task, "distance_m = 0.72", "distance_m = 2.5"),
-            ),
-            args: plan_cmd,
-            says: &["destination.distance_m", "reach"],
-        },
-        Case {
             class: "empty task file",
             file: ("task.toml", String::new()),
             args: plan_cmd,

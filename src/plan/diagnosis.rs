@@ -224,6 +224,24 @@ fn frame_at(frames: &[FrameValues], t: f64) -> Option<&FrameValues> {
     })
 }
 
+/// A clearance `gap` [m] short of the `need` [m] between `what` and `other`, in words: a
+/// negative gap is an overlap.
+fn clearance_words(what: &str, other: &str, gap: f64, need: f64, t: f64) -> String {
+    let short = need - gap;
+    if gap < 0.0 {
+        format!(
+            "{what} would pass {:.3} m into the {other} at t = {t:.2} s ({short:.3} m short of \
+             the {need:.3} m clearance it needs)",
+            -gap
+        )
+    } else {
+        format!(
+            "{what} would come within {gap:.3} m of the {other} at t = {t:.2} s, {short:.3} m \
+             nearer than the {need:.3} m it needs"
+        )
+    }
+}
+
 /// A broken family in words with its physical amounts.
 fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
     let (scale, unit) = match c.unit {
@@ -282,18 +300,12 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
             past.abs(),
             limit.abs()
         ),
-        ["clearance", "body", part, surface] => format!(
-            "the {part} would come within {value:.3} m of the {} at t = {t:.2} s, {:.3} m nearer \
-             than the {limit:.3} m it needs",
-            surface.replace('_', " "),
-            past.abs()
-        ),
-        ["clearance", rest @ ..] => format!(
-            "the box would come within {value:.3} m of the {} at t = {t:.2} s, {:.3} m nearer \
-             than the {limit:.3} m it needs",
-            rest.join(" ").replace('_', " "),
-            past.abs()
-        ),
+        ["clearance", "body", part, surface] => {
+            clearance_words(&format!("the {part}"), &surface.replace('_', " "), value, limit, t)
+        }
+        ["clearance", rest @ ..] => {
+            clearance_words("the box", &rest.join(" ").replace('_', " "), value, limit, t)
+        }
         _ => format!(
             "{} reaches {value:.3} {unit} at t = {t:.2} s against its limit of {limit:.3} {unit}",
             c.name

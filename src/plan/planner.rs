@@ -275,41 +275,6 @@ pub fn plan_task(task: &Task, options: &PlanOptions) -> Result<Plan> {
     plan_task_with_dp(task, options, &mut None)
 }
 
-/// The farthest the grip can be from the ankle joint: the chain from the ankle to the grip laid
-/// straight [m].
-pub fn reach_m(model: &BodyModel) -> f64 {
-    // Each joint's centre in its parent's frame: knee in the shank, hip in the thigh, shoulder
-    // in the trunk, elbow in the upper arm; then the grip in the forearm.
-    let links: f64 = crate::body::JointId::ALL[1..]
-        .iter()
-        .map(|&j| model.joint(j).origin_in_parent_m.norm())
-        .sum();
-    links + model.grip_in_forearm_m.norm()
-}
-
-/// Bad input, not a plan outcome: a container that no posture can reach, the arm and body
-/// laid straight from the ankle (what balance and strength allow is for the planner to find).
-fn check_reach(model: &BodyModel, task: &Task) -> Result<()> {
-    let reach = reach_m(model);
-    let ankle = (0.0, model.foot.ankle_height_m);
-    for (name, st) in [("origin", &task.origin), ("destination", &task.destination)] {
-        let (x, z) = st.grip_m(&task.container);
-        let d = (x - ankle.0).hypot(z - ankle.1);
-        if d > reach {
-            return Err(Error::out_of_range(
-                format!("{name}.distance_m"),
-                format!("{} m", st.distance_m),
-                format!(
-                    "the hands' grip on the container there is {d:.2} m from the ankle, \
-                     beyond the subject's reach of {reach:.2} m (the body and arm laid \
-                     straight); bring the container nearer or lower"
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// [`plan_task`], also handing back the DP solver's full result (with its linked table) when
 /// the solver is [`SolverKind::Dp`].
 pub(crate) fn plan_task_with_dp(
@@ -320,22 +285,22 @@ pub(crate) fn plan_task_with_dp(
     let started = Instant::now();
     task.validate()?;
     let model = crate::plan::limits::task_model(task)?;
-    check_reach(&model, task)?;
-    if let Some(problem) =
-        crate::plan::workstation::workstation_problem(&model, task).map(|r| r.words)
-    {
-        return Ok(failed_plan(
-            task.clone(),
-            options,
-            Diagnosis::from_words(Cause::Workstation, problem),
-            started,
-        ));
+    if let Some(refusal) = crate::plan::workstation::workstation_problem(&model, task) {
+        if refusal.contradiction {
+            return Err(Error::Invalid(refusal.words));
+        }
+        let mut diagnosis = Diagnosis::from_words(Cause::Workstation, refusal.words);
+        diagnosis.change = refusal.change;
+        return Ok(failed_plan(task.clone(), options, diagnosis, started));
     }
     let preferred =
         plan_with_preference(task, &model, options, dp_out, PosturePreference::COMFORT)?;
     let given = task.posture.as_ref();
     let predicts = given.is_none_or(|p| p.initial_deg.is_none() || p.final_deg.is_none());
-    if preferred.is_solved() || !predicts {
+    // A given posture that the upright preference moved (its balance margin is the wider one)
+    // may stand unmoved within the least-effort margin.
+    let moved_given = !preferred.posture_notes.is_empty();
+    if preferred.is_solved() || !(predicts || moved_given) {
         return Ok(preferred);
     }
     // People stand upright where they can; where that cannot make the lift, they crouch to

@@ -27,7 +27,7 @@ const ALTERNATIVE_SIZE_RATIO: f64 = 3.0;
 type Direction = (TaskVariable, f64);
 
 /// The directions worth trying for a cause, most promising first.
-fn directions(cause: Cause) -> Vec<Direction> {
+fn directions_for(cause: Cause) -> Vec<Direction> {
     use TaskVariable::*;
     let nearer_lower = [
         (OriginDistance, -1.0),
@@ -59,6 +59,24 @@ fn directions(cause: Cause) -> Vec<Direction> {
     }
 }
 
+/// The directions for every cause the diagnosis names (its own first, then those of the other
+/// limits the best motion found breaks), each once: the limit the solver calls binding is
+/// only the one furthest past its bound when it stopped, and another may be the one a change
+/// relieves most cheaply.
+fn directions(diagnosis: &Diagnosis) -> Vec<Direction> {
+    let mut causes = vec![diagnosis.cause];
+    causes.extend(diagnosis.limits.iter().map(|l| Cause::of_family(&l.constraint)));
+    let mut out: Vec<Direction> = Vec::new();
+    for c in causes {
+        for d in directions_for(c) {
+            if !out.contains(&d) {
+                out.push(d);
+            }
+        }
+    }
+    out
+}
+
 /// The values tried in a direction, growing, before bisection [unit].
 fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
     let v = variable.value(task);
@@ -68,11 +86,13 @@ fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
             .iter()
             .map(|f| v * (1.0 + f))
             .collect(),
-        TaskVariable::OriginDistance | TaskVariable::DestinationDistance => [0.03, 0.08, 0.15, 0.3]
+        TaskVariable::OriginDistance | TaskVariable::DestinationDistance => {
+            [0.03, 0.08, 0.15, 0.3, 0.6, 1.2]
             .iter()
             .map(|d| v + sign * d)
-            .collect(),
-        TaskVariable::OriginHeight | TaskVariable::DestinationHeight => [0.05, 0.1, 0.2, 0.4]
+            .collect()
+        }
+        TaskVariable::OriginHeight | TaskVariable::DestinationHeight => [0.05, 0.1, 0.2, 0.4, 0.8]
             .iter()
             .map(|d| v + sign * d)
             .collect(),
@@ -173,7 +193,9 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
         probes: AtomicUsize::new(0),
         best_size_bits: AtomicU64::new(f64::INFINITY.to_bits()),
     };
-    // A geometric refusal carries its own change: verify it first.
+    // A geometric refusal carries its own change: verify it first, and if the changed task
+    // still does not plan, go on in the same direction from there.
+    let mut found: Vec<TaskChange> = Vec::new();
     if let Some(c) = diagnosis.change.filter(|c| !c.verified) {
         if search.probe(&c.apply(task), options) == Some(true) {
             diagnosis.change = Some(TaskChange {
@@ -186,14 +208,29 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
             );
             return;
         }
+        let onward = (c.variable, (c.to - c.from).signum());
+        if let Some(further) = search_direction(&c.apply(task), options, onward, &search) {
+            let from_task = TaskChange {
+                from: c.from,
+                ..further
+            };
+            search.offer(from_task.size(task));
+            found.push(from_task);
+        }
     }
-    let dirs = directions(diagnosis.cause);
-    let mut found: Vec<TaskChange> = dirs
-        .par_iter()
-        .filter_map(|&d| search_direction(task, options, d, &search))
-        .collect();
+    let dirs = directions(diagnosis);
+    found.extend(
+        dirs.par_iter()
+            .filter_map(|&d| search_direction(task, options, d, &search))
+            .collect::<Vec<_>>(),
+    );
     found.sort_by(|a, b| a.size(task).total_cmp(&b.size(task)));
-    found.dedup_by(|a, b| a.variable == b.variable);
+    let mut seen = Vec::new();
+    found.retain(|c| {
+        let new = !seen.contains(&c.variable);
+        seen.push(c.variable);
+        new
+    });
     let probes = search.probes.load(Ordering::Relaxed).min(MAX_PROBES);
     let tried: Vec<&str> = {
         let mut v: Vec<&str> = dirs.iter().map(|(var, _)| var.key()).collect();
@@ -207,7 +244,7 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
         if found.is_empty() {
             format!(
                 "; none within the steps tried made the lift feasible (load down to a quarter, \
-                 time up to three times, places up to 0.3 m and heights up to 0.4 m{})",
+                 time up to three times, places up to 1.2 m and heights up to 0.8 m{})",
                 if probes >= MAX_PROBES {
                     format!(", and the search stopped at its limit of {MAX_PROBES} plans")
                 } else {
