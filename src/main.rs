@@ -19,7 +19,7 @@ use liftsim::body::BodyModel;
 use liftsim::check::{run_check, CheckOptions};
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
-use liftsim::plan::suggest::plan_task_with_suggestions;
+use liftsim::plan::suggest::suggest_changes;
 use liftsim::sim::playback::ContactSet;
 use liftsim::task::Task;
 use liftsim::Error;
@@ -283,12 +283,15 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             }
             let task_path = task;
             let task = Task::from_file(&task_path)?;
-            let plan = if no_suggest {
-                plan_task(&task, &options)
-            } else {
-                plan_task_with_suggestions(&task, &options)
+            let mut plan = plan_task(&task, &options).map_err(|e| e.in_file(&task_path))?;
+            if let (Some(d), false) = (plan.diagnosis.as_mut(), no_suggest) {
+                eprintln!(
+                    "status {}: searching for the smallest change that makes the lift \
+                     feasible (--no-suggest skips this)",
+                    plan.status
+                );
+                suggest_changes(&task, &options, d);
             }
-            .map_err(|e| e.in_file(&task_path))?;
             let files = write_plan(&plan, &out)?;
             emit(&format!(
                 "{}: status {}{}, {}{:.2} s\n",

@@ -170,9 +170,10 @@ fn too_heavy_a_box_says_what_gives_way_and_the_load_that_can_be_lifted() {
         &edited("mass_kg = 15.0", "mass_kg = 40.0"),
         "strength",
     );
-    let first = &d["limits"][0];
-    assert_eq!(first["unit"], "tau/S", "{first:#}");
-    assert!(first["words"].as_str().unwrap().contains("N m"), "{first:#}");
+    // 40 kg cannot even be held at rest where the box is set down: refused from the end
+    // posture, in milliseconds, before any motion.
+    let summary = d["summary"].as_str().unwrap();
+    assert!(summary.contains("strength") && summary.contains(" %"), "{summary}");
     assert_eq!(d["change"]["variable"], "container.mass_kg");
     assert!(d["change"]["to"].as_f64().unwrap() < 40.0);
 }

@@ -98,6 +98,7 @@ fn predicted_start_posture_grips_the_box_on_the_floor_and_balances() {
             slabs: Vec::new(),
             anchor: None,
             preference: PosturePreference::COMFORT,
+            within_strength: false,
         };
         let p = predict_posture(&goal).unwrap();
         assert_eq!(p.status, SqpStatus::Solved, "{style:?}");

@@ -245,6 +245,15 @@ fn failed_plan(task: Task, options: &PlanOptions, diagnosis: Diagnosis, started:
     }
 }
 
+/// The cause of a posture constraint family that no posture meets: the grip, the style and
+/// the forearm's match are the posture's own; the others are limits the lift shares.
+fn posture_cause(family: &str) -> Cause {
+    match Cause::of_family(family) {
+        Cause::Convergence | Cause::Speed => Cause::Posture,
+        c => c,
+    }
+}
+
 /// What a given posture broke, in words, from its posture constraint families.
 fn describe_broken(families: &[String], balance_margin_m: f64) -> String {
     let balance = format!(
@@ -258,6 +267,7 @@ fn describe_broken(families: &[String], balance_margin_m: f64) -> String {
             "balance" => balance.as_str(),
             "clearance" => "brings the box or the body too near each other or the workstation",
             "range_of_motion" => "is at or past a joint's range of motion (2 degree margin)",
+            "strength" => "cannot hold the box at rest within the joints' strength",
             _ => "breaks a posture constraint",
         })
         .collect();
@@ -364,6 +374,7 @@ fn plan_with_preference(
         slabs: surfaces(task).into_iter().filter_map(|s| s.slab).collect(),
         anchor: None,
         preference,
+        within_strength: false,
     };
     let mut posture_notes: Vec<String> = Vec::new();
 
@@ -373,8 +384,11 @@ fn plan_with_preference(
                            style,
                            which: &str,
                            place: &str|
-     -> Result<std::result::Result<[f64; JOINT_COUNT], String>> {
-        let goal = goal_at(station.container_centre_m(&task.container), style);
+     -> Result<std::result::Result<[f64; JOINT_COUNT], (Cause, String)>> {
+        let goal = PostureGoal {
+            within_strength: which == "end",
+            ..goal_at(station.container_centre_m(&task.container), style)
+        };
         if let Some(q) = given(deg) {
             let fit = fit_given_posture(&goal, &q)?;
             if fit.broken.is_empty() {
@@ -382,10 +396,13 @@ fn plan_with_preference(
             }
             let what = describe_broken(&fit.broken, preference.balance_margin_m);
             if fit.status != SqpStatus::Solved {
-                return Ok(Err(format!(
-                    "the given {which} posture {what} at the {place}, and no posture within the \
-                     range of motion near it does better: give a posture whose hands reach the \
-                     box's grip with the body balanced over the feet"
+                return Ok(Err((
+                    posture_cause(&fit.broken[0]),
+                    format!(
+                        "the given {which} posture {what} at the {place}, and no posture within \
+                         the range of motion near it does better: give a posture whose hands \
+                         reach the box's grip with the body balanced over the feet"
+                    ),
                 )));
             }
             let joint = fit.largest_change.1;
@@ -401,9 +418,18 @@ fn plan_with_preference(
         Ok(if p.status == SqpStatus::Solved {
             Ok(p.q)
         } else {
-            Err(format!(
-                "no {which} posture reaches the container at the {place}: {}",
-                describe_failure(&p.status)
+            let cause = match &p.status {
+                SqpStatus::Infeasible { constraint, .. } => {
+                    posture_cause(constraint.trim_start_matches("posture: "))
+                }
+                _ => Cause::Posture,
+            };
+            Err((
+                cause,
+                format!(
+                    "no {which} posture reaches the container at the {place}: {}",
+                    describe_failure(&p.status)
+                ),
             ))
         })
     };
@@ -415,11 +441,11 @@ fn plan_with_preference(
         "origin",
     )? {
         Ok(q) => q,
-        Err(detail) => {
+        Err((cause, detail)) => {
             return Ok(failed_plan(
                 resolved,
                 options,
-                Diagnosis::from_words(Cause::Posture, detail),
+                Diagnosis::from_words(cause, detail),
                 started,
             ))
         }
@@ -432,11 +458,11 @@ fn plan_with_preference(
         "destination",
     )? {
         Ok(q) => q,
-        Err(detail) => {
+        Err((cause, detail)) => {
             return Ok(failed_plan(
                 resolved,
                 options,
-                Diagnosis::from_words(Cause::Posture, detail),
+                Diagnosis::from_words(cause, detail),
                 started,
             ))
         }

@@ -137,6 +137,11 @@ pub struct PostureGoal<'a> {
     pub anchor: Option<[f64; JOINT_COUNT]>,
     /// What the prediction prefers (objective and balance margin).
     pub preference: PosturePreference,
+    /// Hold the box within every joint's isometric strength (|tau| / S <= 1 with the static
+    /// torques). The lift ends at rest (zero velocity and acceleration at T), so its end
+    /// posture must: one that cannot makes the lift infeasible whatever the path, and saying
+    /// so here costs milliseconds instead of a failed lift solve.
+    pub within_strength: bool,
 }
 
 struct Names(Vec<String>);
@@ -148,13 +153,8 @@ impl PostureGoal<'_> {
         let (d, chain) = dynamics(self.model, Some(&self.load), &q, &zero, &zero, GRAVITY_M_S2);
         let mut obj = P::constant(0.0);
         let mut residuals: Vec<P> = Vec::with_capacity(2 * JOINT_COUNT);
+        let mut utilisation = [P::constant(0.0); JOINT_COUNT];
         for j in 0..JOINT_COUNT {
-            if let Some(a) = self.anchor {
-                let r = (q[j] - P::constant(a[j])).scale(1.0 / ANCHOR_SCALE_RAD);
-                obj += r * r;
-                residuals.push(r);
-                continue;
-            }
             let tau = d.tau[j];
             let (s, ds_dq, _, ds_dtau) =
                 self.strength
@@ -164,6 +164,13 @@ impl PostureGoal<'_> {
                 sd.d[i] = ds_dtau * tau.d[i] + if i == j { ds_dq } else { 0.0 };
             }
             let r = tau / sd;
+            utilisation[j] = r;
+            if let Some(a) = self.anchor {
+                let r = (q[j] - P::constant(a[j])).scale(1.0 / ANCHOR_SCALE_RAD);
+                obj += r * r;
+                residuals.push(r);
+                continue;
+            }
             let l = &self.limits[j];
             let w = self.preference.discomfort_weight / (l.max_rad - l.min_rad).powi(2);
             let neutral = q[j].scale(w.sqrt());
@@ -176,6 +183,13 @@ impl PostureGoal<'_> {
             c.push(v);
             n.push(name.to_string());
         };
+        if self.within_strength {
+            for (j, &ratio) in utilisation.iter().enumerate() {
+                let name = format!("strength.{}", JointId::ALL[j].name());
+                push(ratio - P::constant(1.0), &name);
+                push(-ratio - P::constant(1.0), &name);
+            }
+        }
         let grip = chain.point(seg::FOREARM, self.model.grip_in_forearm_m);
         // The hands reach the box's grip while it rests with its centre at the target.
         let (gx, gz) = self.container.grip_from_centre_m();
@@ -560,6 +574,11 @@ pub fn describe_failure(status: &SqpStatus) -> String {
         ["style", style, _] => format!(
             "no {style} posture reaches the box (the postural index misses its bound by \
              {degrees:.1} deg of knee flexion): use style = \"free\" or raise the box"
+        ),
+        ["strength", joint] => format!(
+            "no posture holds the box there at rest within the {joint}'s strength (it would \
+             need at least {:.0} % of it): lighten the load or bring the place nearer",
+            100.0 * (1.0 + violation)
         ),
         ["forearm_angle", bound] => format!(
             "the forearm cannot come within {degrees:.1} deg of the via point's {} angle: \

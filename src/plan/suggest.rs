@@ -15,13 +15,21 @@ use crate::plan::planner::{plan_task, Plan, PlanOptions};
 use crate::plan::task_change::{TaskChange, TaskVariable};
 use crate::task::Task;
 
-/// How many changed tasks a search may plan in all: about 20 s on a slow machine for a task
-/// that no nearby change rescues.
-pub const MAX_PROBES: usize = 48;
+/// How many changed tasks a search may plan in all, and in one direction: a task that no
+/// nearby change rescues costs about this many failed plans (milliseconds for a refused
+/// posture, seconds for a failed lift solve).
+pub const MAX_PROBES: usize = 64;
+/// See [`MAX_PROBES`]: the steps of one direction and its bisection.
+pub const MAX_PROBES_PER_DIRECTION: usize = 10;
 
-/// A search stops stepping a variable once its steps are this many times larger than the
-/// smallest change found so far: it could only add a larger alternative.
-const ALTERNATIVE_SIZE_RATIO: f64 = 3.0;
+/// A direction stops stepping once the change that last failed in it is this many times the
+/// smallest change found so far: what it could still find is no smaller than that, and only
+/// alternatives up to twice the smallest are worth reporting.
+const ALTERNATIVE_SIZE_RATIO: f64 = 2.0;
+
+/// The lowest surface a change may suggest [m]: a pallet's height (EUR pallet 0.144 m) less a
+/// few centimetres; below it only the floor.
+pub const MIN_SURFACE_HEIGHT_M: f64 = 0.10;
 
 /// A direction in which a variable may relax a limit: the variable and the sign of its change.
 type Direction = (TaskVariable, f64);
@@ -98,10 +106,21 @@ fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
             .collect(),
     };
     let res = variable.resolution();
-    raw.into_iter()
-        .map(|x| (x / res).round() * res)
-        .filter(|x| (x - v) * sign > 0.5 * res)
-        .collect()
+    let is_height = matches!(
+        variable,
+        TaskVariable::OriginHeight | TaskVariable::DestinationHeight
+    );
+    let mut out: Vec<f64> = Vec::new();
+    for x in raw {
+        let mut x = (x / res).round() * res;
+        if is_height && x > 0.0 && x < MIN_SURFACE_HEIGHT_M {
+            x = MIN_SURFACE_HEIGHT_M;
+        }
+        if (x - v) * sign > 0.5 * res && !out.iter().any(|o| (o - x).abs() < 0.5 * res) {
+            out.push(x);
+        }
+    }
+    out
 }
 
 /// Shared state of one search: the probe budget and the smallest change found so far.
@@ -148,19 +167,35 @@ fn search_direction(
         verified: true,
     };
     let admissible = |to: f64| {
+        let is_height = matches!(
+            variable,
+            TaskVariable::OriginHeight | TaskVariable::DestinationHeight
+        );
+        // A surface is the floor or a platform a box can stand on, not a sliver over the feet.
+        if is_height && to > 0.0 && to < MIN_SURFACE_HEIGHT_M {
+            return false;
+        }
         let t = variable.with_value(task, to);
         t.validate().is_ok() && crate::plan::limits::task_model(&t).is_ok()
     };
     let mut failing = from;
     let mut solving = None;
+    let mut probes = 0;
+    let mut probe = |to: f64| {
+        probes += 1;
+        if probes > MAX_PROBES_PER_DIRECTION {
+            return None;
+        }
+        search.probe(&variable.with_value(task, to), options)
+    };
     for to in steps(task, direction) {
-        if change(to).size(task) > ALTERNATIVE_SIZE_RATIO * search.best_size() {
+        if change(failing).size(task) >= ALTERNATIVE_SIZE_RATIO * search.best_size() {
             return None;
         }
         if !admissible(to) {
             break;
         }
-        if search.probe(&variable.with_value(task, to), options)? {
+        if probe(to)? {
             solving = Some(to);
             break;
         }
@@ -174,7 +209,11 @@ fn search_direction(
         if (mid - failing).abs() < 0.5 * res || (mid - solving).abs() < 0.5 * res {
             break;
         }
-        match search.probe(&variable.with_value(task, mid), options) {
+        if !admissible(mid) {
+            failing = mid;
+            continue;
+        }
+        match probe(mid) {
             Some(true) => solving = mid,
             Some(false) => failing = mid,
             None => break,
@@ -233,8 +272,12 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
     });
     let probes = search.probes.load(Ordering::Relaxed).min(MAX_PROBES);
     let tried: Vec<&str> = {
-        let mut v: Vec<&str> = dirs.iter().map(|(var, _)| var.key()).collect();
-        v.dedup();
+        let mut v: Vec<&str> = Vec::new();
+        for (var, _) in &dirs {
+            if !v.contains(&var.key()) {
+                v.push(var.key());
+            }
+        }
         v
     };
     diagnosis.search = format!(
