@@ -13,7 +13,7 @@ use liftsim::dynamics::{inverse_dynamics, HeldLoad};
 use liftsim::plan::limits::joint_limits;
 use liftsim::plan::motion::MotionBasis;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
-use liftsim::plan::posture::{predict_posture, PostureGoal};
+use liftsim::plan::posture::{predict_posture, PostureGoal, PosturePreference};
 use liftsim::plan::problem::{LiftProblem, ProblemSettings, Surface};
 use liftsim::plan::sqp::NonlinearProgram;
 use liftsim::task::Task;
@@ -93,6 +93,9 @@ fn bench(c: &mut Criterion) {
         style: t.posture.clone().unwrap_or_default().style,
         forearm_angle_rad: None,
         slabs: Vec::new(),
+        anchor: None,
+        preference: PosturePreference::COMFORT,
+        within_strength: false,
     };
     c.bench_function("predict_posture/default_start", |b| {
         b.iter(|| predict_posture(black_box(&goal)).unwrap())
