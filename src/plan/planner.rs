@@ -554,36 +554,8 @@ fn plan_with_preference(
             (r, Some(x0), Some(total))
         }
     };
-    let rows = problem.rows();
-    let tol = options.sqp.feasibility_tolerance;
-    let mut constraints: Vec<ConstraintReport> = Vec::new();
-    for (i, row) in rows.iter().enumerate() {
-        let c = result.constraints[i];
-        match constraints.iter_mut().find(|r| r.name == row.family) {
-            Some(r) => {
-                let worse = if row.upper {
-                    row.value(c) > r.worst
-                } else {
-                    row.value(c) < r.worst
-                };
-                if worse {
-                    r.worst = row.value(c);
-                    r.at_t_s = row.t_s;
-                    r.limit = row.limit;
-                }
-                r.satisfied &= c <= tol;
-            }
-            None => constraints.push(ConstraintReport {
-                name: row.family.clone(),
-                worst: row.value(c),
-                limit: row.limit,
-                unit: row.unit,
-                upper: row.upper,
-                at_t_s: row.t_s,
-                satisfied: c <= tol,
-            }),
-        }
-    }
+    let constraints =
+        problem.constraint_report(&result.constraints, options.sqp.feasibility_tolerance);
     let motion = Motion::new(basis, initial, final_, result.x.clone())?;
     let (status, detail, binding) = match &result.status {
         SqpStatus::Solved => ("solved", None, None),

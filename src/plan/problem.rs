@@ -18,7 +18,9 @@ use crate::plan::collision::{
     outline_points, signed_distance_to_box, signed_distance_to_slab, slab_deficit, BodyShape, Slab,
 };
 use crate::plan::limits::JointLimits;
+use crate::error::{Error, Result};
 use crate::plan::motion::{frame_times, BasisValues, MotionBasis, MAX_PARAMS_PER_JOINT};
+use crate::plan::planner::ConstraintReport;
 use crate::plan::sqp::{Evaluation, NonlinearProgram};
 use crate::task::Container;
 
@@ -195,6 +197,25 @@ pub struct FrameValues {
     pub container: [f64; 3],
 }
 
+/// One frame's state: angles, velocities, accelerations and jerks [rad, rad/s, rad/s^2,
+/// rad/s^3], each in [`JointId::ALL`] order.
+pub type FrameState = [[f64; JOINT_COUNT]; 4];
+
+/// A motion given frame by frame (not by the polynomial's parameters), evaluated by the
+/// problem's own per-frame functions: see [`LiftProblem::evaluate_states`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatesEvaluation {
+    /// Per-frame values (torques from liftsim's inverse dynamics with the held container).
+    pub frames: Vec<FrameValues>,
+    /// Scaled constraint values, in the order of [`LiftProblem::rows`] (<= 0 satisfied) [-].
+    pub constraints: Vec<f64>,
+    /// The objective: trapezoidal integral of the summed squared utilisation ratios plus the
+    /// weighted discomfort rate [s].
+    pub objective: f64,
+    /// The utilisation part of the objective per joint [s].
+    pub objective_per_joint: [f64; JOINT_COUNT],
+}
+
 struct Sink<'s> {
     values: Vec<f64>,
     /// Row-major constraint Jacobian (filled only from numbers with derivatives).
@@ -368,8 +389,13 @@ impl<'a> LiftProblem<'a> {
 
     /// The objective's share of each joint at `x`: integral of (tau_j / S_j)^2 dt [s].
     pub fn objective_per_joint(&self, x: &[f64]) -> [f64; JOINT_COUNT] {
+        self.utilisation_per_joint(&self.frames(x))
+    }
+
+    /// Integral of (tau_j / S_j)^2 dt [s] over `frames` (one per frame time), per joint.
+    fn utilisation_per_joint(&self, frames: &[FrameValues]) -> [f64; JOINT_COUNT] {
         let mut per = [0.0; JOINT_COUNT];
-        for (k, f) in self.frames(x).iter().enumerate() {
+        for (k, f) in frames.iter().enumerate() {
             for j in 0..JOINT_COUNT {
                 per[j] += self.weights[k] * (f.tau[j] / f.strength[j]).powi(2);
             }
@@ -417,25 +443,104 @@ impl<'a> LiftProblem<'a> {
             .enumerate()
             .map(|(k, &t)| {
                 let [q, qd, qdd, _] = self.seeded::<f64>(x, k);
-                let (dynm, chain) =
-                    dynamics(self.model, Some(&self.load), &q, &qd, &qdd, GRAVITY_M_S2);
-                let strength: [f64; JOINT_COUNT] =
-                    std::array::from_fn(|j| self.strength_of(j, q[j], qd[j], dynm.tau[j]));
-                let com = chain.centre_of_mass(self.model, Some(&self.load));
-                let (c, pitch) = chain.container_pose(&self.load);
-                FrameValues {
-                    t_s: t,
-                    q,
-                    qd,
-                    qdd,
-                    tau: dynm.tau,
-                    strength,
-                    com: [com.x, com.z],
-                    cop_x: dynm.cop_x(),
-                    container: [c.x, c.z, pitch],
-                }
+                self.frame_values(t, q, qd, qdd)
             })
             .collect()
+    }
+
+    /// One frame's values at time `t` [s] from its angles, velocities and accelerations [rad,
+    /// rad/s, rad/s^2]: the polynomial's frames and frames given one by one share it.
+    fn frame_values(
+        &self,
+        t: f64,
+        q: [f64; JOINT_COUNT],
+        qd: [f64; JOINT_COUNT],
+        qdd: [f64; JOINT_COUNT],
+    ) -> FrameValues {
+        let (dynm, chain) = dynamics(self.model, Some(&self.load), &q, &qd, &qdd, GRAVITY_M_S2);
+        let strength: [f64; JOINT_COUNT] =
+            std::array::from_fn(|j| self.strength_of(j, q[j], qd[j], dynm.tau[j]));
+        let com = chain.centre_of_mass(self.model, Some(&self.load));
+        let (c, pitch) = chain.container_pose(&self.load);
+        FrameValues {
+            t_s: t,
+            q,
+            qd,
+            qdd,
+            tau: dynm.tau,
+            strength,
+            com: [com.x, com.z],
+            cop_x: dynm.cop_x(),
+            container: [c.x, c.z, pitch],
+        }
+    }
+
+    /// A motion given as one state per frame time ([`LiftProblem::times`]), evaluated by the
+    /// same per-frame functions as the polynomial's: its frames, its scaled constraint rows
+    /// (in the order of [`LiftProblem::rows`]) and its objective. For motions that come from
+    /// elsewhere (`liftsim import`). An error when `states` does not hold one state per frame.
+    pub fn evaluate_states(&self, states: &[FrameState]) -> Result<StatesEvaluation> {
+        if states.len() != self.times.len() {
+            return Err(Error::Invalid(format!(
+                "{} states given for a problem of {} frames",
+                states.len(),
+                self.times.len()
+            )));
+        }
+        let mut sink = Sink {
+            values: Vec::with_capacity(self.rows.len()),
+            jac: Vec::new(),
+            n: 0,
+            info: None,
+        };
+        let mut objective = 0.0;
+        let mut residual_jacobian = Vec::new();
+        let mut frames = Vec::with_capacity(states.len());
+        for (k, state) in states.iter().enumerate() {
+            self.accumulate_frame(&mut sink, k, *state, &mut objective, &mut residual_jacobian);
+            let [q, qd, qdd, _] = *state;
+            frames.push(self.frame_values(self.times[k], q, qd, qdd));
+        }
+        Ok(StatesEvaluation {
+            objective_per_joint: self.utilisation_per_joint(&frames),
+            frames,
+            constraints: sink.values,
+            objective,
+        })
+    }
+
+    /// Each constraint family's worst value over the frames, from the scaled constraint values
+    /// `values` (in the order of [`LiftProblem::rows`]); a family is satisfied when every one of
+    /// its rows is at most `tolerance` (scaled) [-].
+    pub fn constraint_report(&self, values: &[f64], tolerance: f64) -> Vec<ConstraintReport> {
+        let mut constraints: Vec<ConstraintReport> = Vec::new();
+        for (row, &c) in self.rows.iter().zip(values) {
+            match constraints.iter_mut().find(|r| r.name == row.family) {
+                Some(r) => {
+                    let worse = if row.upper {
+                        row.value(c) > r.worst
+                    } else {
+                        row.value(c) < r.worst
+                    };
+                    if worse {
+                        r.worst = row.value(c);
+                        r.at_t_s = row.t_s;
+                        r.limit = row.limit;
+                    }
+                    r.satisfied &= c <= tolerance;
+                }
+                None => constraints.push(ConstraintReport {
+                    name: row.family.clone(),
+                    worst: row.value(c),
+                    limit: row.limit,
+                    unit: row.unit,
+                    upper: row.upper,
+                    at_t_s: row.t_s,
+                    satisfied: c <= tolerance,
+                }),
+            }
+        }
+        constraints
     }
 
     /// Evaluates at `x` in the number type `T`: with derivatives for [`D`], values only for
@@ -452,16 +557,7 @@ impl<'a> LiftProblem<'a> {
         let mut residual_jacobian = Vec::new();
         for k in 0..self.times.len() {
             let state = self.seeded::<T>(x, k);
-            let residuals = self.frame_terms(&mut sink, k, self.times[k], state);
-            let root_w = self.weights[k].sqrt();
-            for r in residuals {
-                let r = r.scale(root_w);
-                objective += r * r;
-                let d = r.derivatives();
-                if !d.is_empty() {
-                    residual_jacobian.extend_from_slice(&d[..n]);
-                }
-            }
+            self.accumulate_frame(&mut sink, k, state, &mut objective, &mut residual_jacobian);
         }
         let d = objective.derivatives();
         Evaluation {
@@ -474,6 +570,29 @@ impl<'a> LiftProblem<'a> {
             },
             jacobian: sink.jac,
             residual_jacobian,
+        }
+    }
+
+    /// Frame `k` at `state`: pushes its constraint rows into `sink`, adds its trapezoid-weighted
+    /// squared residuals to `objective` and their derivatives (for numbers that carry them) to
+    /// `residual_jacobian`. The one per-frame step of every evaluation.
+    fn accumulate_frame<T: Real>(
+        &self,
+        sink: &mut Sink,
+        k: usize,
+        state: [[T; JOINT_COUNT]; 4],
+        objective: &mut T,
+        residual_jacobian: &mut Vec<f64>,
+    ) {
+        let residuals = self.frame_terms(sink, k, self.times[k], state);
+        let root_w = self.weights[k].sqrt();
+        for r in residuals {
+            let r = r.scale(root_w);
+            *objective += r * r;
+            let d = r.derivatives();
+            if !d.is_empty() {
+                residual_jacobian.extend_from_slice(&d[..sink.n]);
+            }
         }
     }
 
