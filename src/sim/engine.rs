@@ -41,6 +41,9 @@ pub struct Engine {
     root_adr: Option<[(usize, usize); 3]>,
     /// The container's hinge and wrist motor, when the model has them.
     wrist: Option<Wrist>,
+    /// The joints' planned accelerations for the next step [rad/s^2], which the wrist turns
+    /// into its inertial torque ([`Engine::set_planned_acceleration`]).
+    planned_qdd: Option<[f64; JOINT_COUNT]>,
 }
 
 impl std::fmt::Debug for Engine {
@@ -136,6 +139,7 @@ impl Engine {
             dof_adr,
             root_adr,
             wrist,
+            planned_qdd: None,
         })
     }
 
@@ -258,11 +262,22 @@ impl Engine {
         self.data.qpos_mut()[index] = value;
     }
 
+    /// The joints' planned accelerations over the next steps [rad/s^2] (`None`: none, the
+    /// joints held): the wrist keeps the box level against them.
+    pub fn set_planned_acceleration(&mut self, qdd: Option<[f64; JOINT_COUNT]>) {
+        self.planned_qdd = qdd;
+    }
+
     /// Advances the simulation by one time step.
     pub fn step(&mut self) {
         if let Some(w) = self.wrist {
             let root_pitch = self.root_adr.map(|a| a[2]);
-            w.hold_level(&mut self.data, root_pitch, (&self.qpos_adr, &self.dof_adr));
+            w.hold_level(
+                &mut self.data,
+                root_pitch,
+                (&self.qpos_adr, &self.dof_adr),
+                self.planned_qdd.as_ref(),
+            );
         }
         self.data.step();
     }

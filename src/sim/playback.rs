@@ -284,6 +284,13 @@ impl PlanTrack {
         self.eval(t, |f| f.qd, |i| self.frames[i].qdd)
     }
 
+    /// Planned accelerations at `t` [rad/s^2], linear between frames.
+    pub fn qdd(&self, t: f64) -> [f64; JOINT_COUNT] {
+        let (i, s, _) = self.locate(t);
+        let (a, b) = (self.frames[i].qdd, self.frames[i + 1].qdd);
+        std::array::from_fn(|j| a[j] * (1.0 - s) + b[j] * s)
+    }
+
     /// Planned torques at `t` [N m].
     pub fn tau(&self, t: f64) -> [f64; JOINT_COUNT] {
         self.eval(t, |f| f.tau, |i| self.tau_slope[i])
@@ -539,6 +546,7 @@ fn run(
             break;
         }
         e.set_ctrl(&tau_applied);
+        e.set_planned_acceleration(Some(track.qdd((t + 0.5 * dt).min(duration_s))));
         e.step();
         // MuJoCo resets the data (time back to 0) when the state becomes unstable.
         if !e.state_is_finite() || e.time_s() < t + 0.5 * dt {

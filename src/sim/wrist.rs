@@ -70,12 +70,14 @@ impl Wrist {
     }
 
     /// Sets the wrist motor's control for the data's current state: MuJoCo's bias force on
-    /// the hinge (from the last forward pass) plus the PD toward pitch 0.
+    /// the hinge (from the last forward pass), the inertial torque of the planned joint
+    /// accelerations when given, and the PD toward pitch 0.
     pub fn hold_level(
         &self,
         data: &mut MjData<Box<MjModel>>,
         root_pitch_adr: Option<(usize, usize)>,
         joints: (&[usize; JOINT_COUNT], &[usize; JOINT_COUNT]),
+        planned_qdd: Option<&[f64; JOINT_COUNT]>,
     ) {
         let Some(actuator) = self.actuator else {
             return;
@@ -90,7 +92,35 @@ impl Wrist {
         pitch += forearm_pitch(&std::array::from_fn(|j| qpos[joints.0[j]]));
         rate += forearm_pitch(&std::array::from_fn(|j| qvel[joints.1[j]]));
         let bias = data.qfrc_bias()[self.dof_adr];
-        data.ctrl_mut()[actuator] = bias - self.kp * pitch - self.kd * rate;
+        let inertial = planned_qdd.map_or(0.0, |qdd| self.level_inertial_torque(data, joints.1, qdd));
+        data.ctrl_mut()[actuator] = bias + inertial - self.kp * pitch - self.kd * rate;
+    }
+
+    /// The hinge torque [N m] that keeps the box from turning while the joints accelerate as
+    /// planned (`qdd` [rad/s^2]; the foot still): the hinge's row of the mass matrix times
+    /// those accelerations, with the hinge's own the opposite of the forearm's. Without it the
+    /// PD alone lags wherever the arm's acceleration jumps (at the lift's start), and the
+    /// elbow feels the box swing. The planned accelerations, not the simulated ones: those
+    /// depend on this very torque.
+    fn level_inertial_torque(
+        &self,
+        data: &MjData<Box<MjModel>>,
+        joint_dofs: &[usize; JOINT_COUNT],
+        qdd: &[f64; JOINT_COUNT],
+    ) -> f64 {
+        let nv = data.qacc().len();
+        let mut mass = vec![0.0; nv * nv];
+        if data.full_m(&mut mass).is_err() {
+            return 0.0;
+        }
+        let mut acc = vec![0.0; nv];
+        for j in 0..JOINT_COUNT {
+            acc[joint_dofs[j]] = qdd[j];
+        }
+        acc[self.dof_adr] = -forearm_pitch(qdd);
+        (0..nv)
+            .map(|k| mass[self.dof_adr * nv + k] * acc[k])
+            .sum()
     }
 }
 
