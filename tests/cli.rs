@@ -304,5 +304,8 @@ fn an_impossible_task_plans_to_infeasible_and_exits_1() {
     assert!(json["status_detail"]
         .as_str()
         .is_some_and(|d| !d.is_empty()));
+    assert!(json["diagnosis"]["summary"]
+        .as_str()
+        .is_some_and(|d| !d.is_empty()));
     std::fs::remove_dir_all(&dir).unwrap();
 }
