@@ -173,7 +173,9 @@ impl Plan {
     }
 }
 
-fn surfaces(task: &Task) -> Vec<Surface> {
+/// The task's surfaces (the floor, and the origin's and destination's tables or shelves),
+/// each with its resting window, as the planner's problem and `liftsim import` evaluate them.
+pub(crate) fn surfaces(task: &Task) -> Vec<Surface> {
     let c = &task.container;
     let slab = |st: &Station| Slab {
         x_front_m: st.front_edge_x_m(c),
