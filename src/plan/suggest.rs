@@ -95,10 +95,14 @@ fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
             .map(|f| v * (1.0 + f))
             .collect(),
         TaskVariable::OriginDistance | TaskVariable::DestinationDistance => {
-            [0.03, 0.08, 0.15, 0.3, 0.6, 1.2]
-            .iter()
-            .map(|d| v + sign * d)
-            .collect()
+            let mut xs: Vec<f64> = [0.03, 0.08, 0.15, 0.3, 0.6, 1.2]
+                .iter()
+                .map(|d| v + sign * d)
+                .chain(clearing_distance(task, variable))
+                .filter(|x| (x - v) * sign > 0.0)
+                .collect();
+            xs.sort_by(|a, b| ((a - v) * sign).total_cmp(&((b - v) * sign)));
+            xs
         }
         TaskVariable::OriginHeight | TaskVariable::DestinationHeight => [0.05, 0.1, 0.2, 0.4, 0.8]
             .iter()
@@ -121,6 +125,38 @@ fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
         }
     }
     out
+}
+
+/// Where a station must be for its surface to stop overhanging the box resting at the other
+/// one (front edge `clearance_m` in front of the box's far face), or the box to come out from
+/// under the other surface: the step that removes an overhang, which the growing steps may
+/// jump over.
+fn clearing_distance(task: &Task, variable: TaskVariable) -> Option<f64> {
+    let c = &task.container;
+    let clearance = crate::plan::problem::ProblemSettings::default().clearance_m;
+    let half = 0.5 * c.width_m;
+    let (moved, other, moving_surface) = match variable {
+        TaskVariable::DestinationDistance => (&task.destination, &task.origin, true),
+        TaskVariable::OriginDistance => (&task.origin, &task.destination, true),
+        _ => return None,
+    };
+    // The moved station's surface over the other box: push its front edge past the box.
+    if moving_surface && moved.has_surface() && moved.surface_height_m > other.surface_height_m {
+        let far_face = other.distance_m + half;
+        let front = moved.front_edge_x_m(c);
+        if front < far_face + clearance {
+            return Some(moved.distance_m + (far_face + clearance - front) + 0.005);
+        }
+    }
+    // The other station's surface over the moved box: bring the box out in front of it.
+    if other.has_surface() && other.surface_height_m > moved.surface_height_m {
+        let front = other.front_edge_x_m(c);
+        let far_face = moved.distance_m + half;
+        if front < far_face + clearance {
+            return Some(front - clearance - half - 0.005);
+        }
+    }
+    None
 }
 
 /// Shared state of one search: the probe budget and the smallest change found so far.
