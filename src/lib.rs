@@ -9,6 +9,7 @@ pub mod compare;
 pub mod dynamics;
 pub mod error;
 pub mod export;
+pub mod import;
 pub mod niosh;
 pub mod output;
 pub mod plan;

@@ -9,6 +9,7 @@ use liftsim::app::batch::{run_batch_command, run_merge_command};
 use liftsim::app::compare::{run_compare, CompareArgs};
 use liftsim::app::demo::run_demo;
 use liftsim::app::diagnosis_text::diagnosis_lines;
+use liftsim::app::import::{run_import, ImportArgs};
 use liftsim::app::model_export::{build_scene, write_models, ModelFormat};
 use liftsim::app::niosh_report::{niosh_line, run_niosh};
 use liftsim::app::report::run_report;
@@ -158,6 +159,11 @@ enum Command {
     /// squared differences over equal stages, discordant pairs, RMS error and correlation.
     /// Each side is a plan.json, a CSV or an OpenSim .mot/.sto file. Exits 2 for bad input.
     Compare(CompareArgs),
+    /// Import a motion from elsewhere (CSV, OpenSim .mot/.sto such as a Moco solution, or a
+    /// plan.json) for a task: write DIR/plan.json (solver import, status imported), plan.sto
+    /// and plan.csv, ready for simulate, check, report and compare, and print the planner's
+    /// limits it breaks. Exits 0 once imported (broken limits included), 2 for bad input.
+    Import(ImportArgs),
     /// Plan and check every task of TASKS in parallel, resumably; write each task's files to
     /// OUT/tasks/<id>/ and one row per task to OUT/summary.csv and OUT/summary.jsonl. With
     /// --merge, join the summaries of several batch folders (shards) into OUT instead. Exits 0
@@ -365,6 +371,7 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
         Command::Niosh { task, json } => emit(&run_niosh(&task, json)?),
         Command::Report { plan, check, out } => emit(&run_report(&plan, check, &out)?),
         Command::Compare(args) => emit(&run_compare(&args)?),
+        Command::Import(args) => emit(&run_import(&args)?),
         Command::Batch {
             tasks,
             out,

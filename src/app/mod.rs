@@ -4,6 +4,7 @@ pub mod batch;
 pub mod compare;
 pub mod demo;
 pub mod diagnosis_text;
+pub mod import;
 pub mod model_export;
 pub mod niosh_report;
 pub mod report;

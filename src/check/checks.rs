@@ -489,13 +489,19 @@ pub fn check_plan(
         }
     }
     let j = argmax(&dyn_rel);
+    // Torques from an imported file are checked, not trusted: say whose they are.
+    let whose = match plan.tau_source.as_deref() {
+        Some("file") => "the imported file's tau (import.tau_source: file)",
+        Some("inverse_dynamics") => "imported tau (liftsim's inverse dynamics of the motion)",
+        _ => "plan tau",
+    };
     checks.push(Check::upper(
         "dynamics.mj_inverse",
         dyn_rel[j],
         tol.dynamics_rel,
         "-",
         format!(
-            "largest |mj_inverse - plan tau| / max |tau| (foot welded): {} at {:.3} s",
+            "largest |mj_inverse - {whose}| / max |tau| (foot welded): {} at {:.3} s",
             names[j], dyn_at[j]
         ),
     ));

@@ -79,14 +79,80 @@ fn bad(path: &Path, message: String) -> Error {
     }
 }
 
+/// The numbers of a CSV or OpenSim storage file before its columns are interpreted: the column
+/// labels and the rows, each with its line in the file (for messages that point at a cell).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// What kind of file.
+    pub kind: MotionKind,
+    /// Column labels, as the header gives them.
+    pub labels: Vec<String>,
+    /// The header's line in the file (1-based).
+    pub header_line: usize,
+    /// The rows, one value per label.
+    pub rows: Vec<Vec<f64>>,
+    /// Each row's line in the file (1-based).
+    pub lines: Vec<usize>,
+    /// The unit a storage header's `inDegrees` gives, if any.
+    pub file_unit: Option<AngleUnit>,
+}
+
+impl Table {
+    /// The table without the columns at `indices` (labels and values).
+    pub fn without_columns(&self, indices: &[usize]) -> Table {
+        let keep = |i: &usize| !indices.contains(i);
+        let pick = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .enumerate()
+                .filter(|(i, _)| keep(i))
+                .map(|(_, x)| *x)
+                .collect()
+        };
+        Table {
+            labels: self
+                .labels
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| keep(i))
+                .map(|(_, l)| l.clone())
+                .collect(),
+            rows: self.rows.iter().map(|r| pick(r)).collect(),
+            ..self.clone()
+        }
+    }
+}
+
+/// Reads the table of a `.csv`, `.mot` or `.sto` file (the kind follows the extension).
+pub fn read_table(path: &Path) -> Result<Table> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    match ext.as_str() {
+        "csv" => parse_csv_table(&text, path),
+        "mot" | "sto" => parse_storage_table(&text, path),
+        _ => Err(bad(
+            path,
+            "not a table: give a CSV file (.csv) or an OpenSim storage file (.mot or .sto)"
+                .into(),
+        )),
+    }
+}
+
 /// Parses CSV text (see the module documentation); `path` names the file in messages.
 pub fn parse_csv(text: &str, path: &Path, options: &ReadOptions) -> Result<Motion> {
+    motion_from_table(&parse_csv_table(text, path)?, path, options)
+}
+
+/// The table of CSV text (see the module documentation); `path` names the file in messages.
+pub fn parse_csv_table(text: &str, path: &Path) -> Result<Table> {
     let mut lines = text
         .trim_start_matches('\u{feff}')
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines.next().ok_or_else(|| {
+    let (h, header) = lines.next().ok_or_else(|| {
         bad(
             path,
             "the file is empty: expected a header row (time and joint columns) and data rows"
@@ -98,22 +164,37 @@ pub fn parse_csv(text: &str, path: &Path, options: &ReadOptions) -> Result<Motio
         .find(|c| header.contains(*c))
         .unwrap_or(',');
     let labels: Vec<String> = header.split(sep).map(|s| s.trim().to_string()).collect();
-    let mut rows = Vec::new();
+    let (mut rows, mut numbers) = (Vec::new(), Vec::new());
     for (n, line) in lines {
-        rows.push(parse_row(line.split(sep), labels.len(), n + 1, path)?);
+        rows.push(parse_row(line.split(sep), labels.len(), n + 1, h + 1, path)?);
+        numbers.push(n + 1);
     }
-    build_motion(path, MotionKind::Csv, &labels, &rows, None, options)
+    Ok(Table {
+        kind: MotionKind::Csv,
+        labels,
+        header_line: h + 1,
+        rows,
+        lines: numbers,
+        file_unit: None,
+    })
 }
 
 /// Parses OpenSim storage text (see the module documentation); `path` names the file.
 pub fn parse_storage(text: &str, path: &Path, options: &ReadOptions) -> Result<Motion> {
+    motion_from_table(&parse_storage_table(text, path)?, path, options)
+}
+
+/// The table of OpenSim storage text (see the module documentation); `path` names the file.
+pub fn parse_storage_table(text: &str, path: &Path) -> Result<Table> {
     if text.trim().is_empty() {
         return Err(bad(path, "the file is empty".into()));
     }
     let mut lines = text.trim_start_matches('\u{feff}').lines().enumerate();
     let mut in_degrees = None;
     let mut ended = false;
+    let mut last = 0;
     for (n, line) in lines.by_ref() {
+        last = n + 1;
         let l = line.trim();
         if l.eq_ignore_ascii_case("endheader") {
             ended = true;
@@ -125,10 +206,14 @@ pub fn parse_storage(text: &str, path: &Path, options: &ReadOptions) -> Result<M
                     "yes" | "true" => AngleUnit::Degrees,
                     "no" | "false" => AngleUnit::Radians,
                     other => {
+                        let column = line.find('=').map_or(1, |i| i + 2);
                         return Err(bad(
                             path,
-                            format!("line {}: inDegrees={other} is neither yes nor no", n + 1),
-                        ))
+                            format!(
+                                "line {}, column {column}: inDegrees={other} is neither yes nor no",
+                                n + 1
+                            ),
+                        ));
                     }
                 });
             }
@@ -137,51 +222,64 @@ pub fn parse_storage(text: &str, path: &Path, options: &ReadOptions) -> Result<M
     if !ended {
         return Err(bad(
             path,
-            "no `endheader` line: an OpenSim storage file has header lines, `endheader`, \
-             then the column labels and the rows"
-                .into(),
+            format!(
+                "no `endheader` line (the file ends at line {last}): an OpenSim storage file \
+                 has header lines, `endheader`, then the column labels and the rows"
+            ),
         ));
     }
     let mut body = lines.filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = body
-        .next()
-        .ok_or_else(|| bad(path, "no column labels after `endheader`".into()))?;
+    let (h, header) = body.next().ok_or_else(|| {
+        bad(
+            path,
+            format!("no column labels after `endheader` (line {last})"),
+        )
+    })?;
     let labels: Vec<String> = if header.contains('\t') {
         header.split('\t').map(|s| s.trim().to_string()).collect()
     } else {
         header.split_whitespace().map(str::to_string).collect()
     };
-    let mut rows = Vec::new();
+    let (mut rows, mut numbers) = (Vec::new(), Vec::new());
     for (n, line) in body {
         rows.push(parse_row(
             line.split_whitespace(),
             labels.len(),
             n + 1,
+            h + 1,
             path,
         )?);
+        numbers.push(n + 1);
     }
-    build_motion(
-        path,
-        MotionKind::Storage,
-        &labels,
-        &rows,
-        in_degrees,
-        options,
-    )
+    Ok(Table {
+        kind: MotionKind::Storage,
+        labels,
+        header_line: h + 1,
+        rows,
+        lines: numbers,
+        file_unit: in_degrees,
+    })
 }
 
 fn parse_row<'a>(
     cells: impl Iterator<Item = &'a str>,
     expected: usize,
     line: usize,
+    header_line: usize,
     path: &Path,
 ) -> Result<Vec<f64>> {
     let cells: Vec<&str> = cells.map(str::trim).collect();
     if cells.len() != expected {
+        let (column, what) = if cells.len() < expected {
+            (cells.len() + 1, "a value is missing")
+        } else {
+            (expected + 1, "a value is one too many")
+        };
         return Err(bad(
             path,
             format!(
-                "line {line} has {} values, the header names {expected} columns",
+                "line {line}, column {column}: {what}: the line has {} values, the header \
+                 (line {header_line}) names {expected} columns",
                 cells.len()
             ),
         ));
@@ -210,14 +308,10 @@ struct Found {
     unit: AngleUnit,
 }
 
-fn build_motion(
-    path: &Path,
-    kind: MotionKind,
-    labels: &[String],
-    rows: &[Vec<f64>],
-    file_unit: Option<AngleUnit>,
-    options: &ReadOptions,
-) -> Result<Motion> {
+/// The motion of a table: its time column and joint angle columns (see the module
+/// documentation); `path` names the file in messages.
+pub fn motion_from_table(table: &Table, path: &Path, options: &ReadOptions) -> Result<Motion> {
+    let (kind, labels, rows, file_unit) = (table.kind, &table.labels, &table.rows, table.file_unit);
     let times: Vec<usize> = (0..labels.len())
         .filter(|&i| is_time_column(&labels[i]))
         .collect();
@@ -227,8 +321,9 @@ fn build_motion(
             return Err(bad(
                 path,
                 format!(
-                    "no time column: name one column `time` (or `t`, `t_s`, `time_s`), in \
-                     seconds; the columns are {}",
+                    "line {}: no time column: name one column `time` (or `t`, `t_s`, `time_s`), \
+                     in seconds; the columns are {}",
+                    table.header_line,
                     labels.join(", ")
                 ),
             ))
@@ -250,6 +345,22 @@ fn build_motion(
     if rows.is_empty() {
         return Err(bad(path, "no data rows after the header".into()));
     }
+    for k in 1..rows.len() {
+        let (t, before) = (rows[k][time_col], rows[k - 1][time_col]);
+        if t <= before {
+            return Err(bad(
+                path,
+                format!(
+                    "line {}, column {} (`{}`): time {t} s does not increase (line {} has {before} \
+                     s); times must be strictly increasing",
+                    table.lines[k],
+                    time_col + 1,
+                    labels[time_col],
+                    table.lines[k - 1]
+                ),
+            ));
+        }
+    }
     let mut found = Vec::new();
     let mut ignored = Vec::new();
     for (i, label) in labels.iter().enumerate() {
@@ -265,8 +376,10 @@ fn build_motion(
                 return Err(bad(
                     path,
                     format!(
-                        "column `{label}` says {} but the header says inDegrees={}: rename the \
-                         column or fix the header",
+                        "line {}, column {}: column `{label}` says {} but the header says \
+                         inDegrees={}: rename the column or fix the header",
+                        table.header_line,
+                        i + 1,
                         u.name(),
                         if f == AngleUnit::Degrees { "yes" } else { "no" }
                     ),
@@ -283,7 +396,11 @@ fn build_motion(
                 };
                 return Err(bad(
                     path,
-                    format!("column `{label}` does not say its unit: {fix}"),
+                    format!(
+                        "line {}, column {}: column `{label}` does not say its unit: {fix}",
+                        table.header_line,
+                        i + 1
+                    ),
                 ));
             }
         };

@@ -57,6 +57,9 @@ pub struct PlanInput {
     pub joints: Vec<String>,
     /// The frames, times strictly increasing from 0.
     pub frames: Vec<PlanFrame>,
+    /// Where an imported plan's torques came from (`import.tau_source`: `file` or
+    /// `inverse_dynamics`); `None` for a planned motion.
+    pub tau_source: Option<String>,
 }
 
 impl PlanInput {
@@ -71,6 +74,14 @@ struct RawPlan {
     task: Task,
     joints: Vec<String>,
     frames: Vec<PlanFrame>,
+    #[serde(default)]
+    import: Option<RawImport>,
+}
+
+/// The part of `liftsim import`'s `import` record that the validator reads.
+#[derive(Deserialize)]
+struct RawImport {
+    tau_source: Option<String>,
 }
 
 /// Linear interpolation of a per-frame value at `t` [s] (clamped to the frames); a value
@@ -185,5 +196,6 @@ pub fn parse_plan(text: &str, path: &Path) -> Result<PlanInput> {
         task: raw.task,
         joints: raw.joints,
         frames: raw.frames,
+        tau_source: raw.import.and_then(|i| i.tau_source),
     })
 }
