@@ -134,8 +134,7 @@ pub fn read_table(path: &Path) -> Result<Table> {
         "mot" | "sto" => parse_storage_table(&text, path),
         _ => Err(bad(
             path,
-            "not a table: give a CSV file (.csv) or an OpenSim storage file (.mot or .sto)"
-                .into(),
+            "not a table: give a CSV file (.csv) or an OpenSim storage file (.mot or .sto)".into(),
         )),
     }
 }
@@ -166,7 +165,13 @@ pub fn parse_csv_table(text: &str, path: &Path) -> Result<Table> {
     let labels: Vec<String> = header.split(sep).map(|s| s.trim().to_string()).collect();
     let (mut rows, mut numbers) = (Vec::new(), Vec::new());
     for (n, line) in lines {
-        rows.push(parse_row(line.split(sep), labels.len(), n + 1, h + 1, path)?);
+        rows.push(parse_row(
+            line.split(sep),
+            labels.len(),
+            n + 1,
+            h + 1,
+            path,
+        )?);
         numbers.push(n + 1);
     }
     Ok(Table {

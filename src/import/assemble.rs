@@ -15,9 +15,7 @@ use crate::plan::limits::joint_limits;
 use crate::plan::motion::{MotionBasis, MONOMIAL_COUNT};
 use crate::plan::planner::{surfaces, ConstraintReport, Plan};
 use crate::plan::posture::GRIP_TOLERANCE_M;
-use crate::plan::problem::{
-    FrameValues, LiftProblem, ProblemSettings, DEFAULT_DISCOMFORT_WEIGHT,
-};
+use crate::plan::problem::{FrameValues, LiftProblem, ProblemSettings, DEFAULT_DISCOMFORT_WEIGHT};
 use crate::task::{Posture, Station, Task};
 
 /// A scaled constraint row counts as broken when it passes its bound by more than this [-]:
@@ -65,7 +63,12 @@ fn degrees(q: &[f64; JOINT_COUNT]) -> BTreeMap<String, f64> {
 
 /// The task as the imported motion makes it: its duration the motion's span `duration_s` [s],
 /// its postures the motion's first and last angles [rad], its grip explicit.
-fn fitted_task(task: &Task, duration_s: f64, first: &[f64; JOINT_COUNT], last: &[f64; JOINT_COUNT]) -> Task {
+fn fitted_task(
+    task: &Task,
+    duration_s: f64,
+    first: &[f64; JOINT_COUNT],
+    last: &[f64; JOINT_COUNT],
+) -> Task {
     let mut t = task.clone();
     t.duration_s = duration_s;
     t.container = task.container.with_explicit_grip();
@@ -117,7 +120,10 @@ fn diagnosis(plan: &Plan) -> Option<Diagnosis> {
             }
         }
     }
-    let others: Vec<&str> = d.limits[1..].iter().map(|l| l.constraint.as_str()).collect();
+    let others: Vec<&str> = d.limits[1..]
+        .iter()
+        .map(|l| l.constraint.as_str())
+        .collect();
     d.cause = Cause::of_family(&first);
     d.summary = format!(
         "the imported motion breaks {} limit{}: {}{}",
@@ -173,7 +179,12 @@ pub fn imported_plan(
     let mut frames = eval.frames;
     if let (Some(a), Some(b)) = (frames.first(), frames.last()) {
         constraints.push(grip_miss(&resolved, &resolved.origin, "origin", a));
-        constraints.push(grip_miss(&resolved, &resolved.destination, "destination", b));
+        constraints.push(grip_miss(
+            &resolved,
+            &resolved.destination,
+            "destination",
+            b,
+        ));
     }
     if let Some(tau) = &motion.tau {
         for (f, t) in frames.iter_mut().zip(tau) {

@@ -93,7 +93,9 @@ pub fn resample(samples: &Samples, frames: usize, filter_hz: Option<f64>) -> Res
             evened = true;
         }
         q = filter_columns(&q, 1.0 / h, cutoff)?;
-        tau = tau.map(|t| filter_columns(&t, 1.0 / h, cutoff)).transpose()?;
+        tau = tau
+            .map(|t| filter_columns(&t, 1.0 / h, cutoff))
+            .transpose()?;
     }
     let at = even_times(t0, t1, frames);
     Ok(Resampled {

@@ -31,9 +31,7 @@ pub fn torque_column(label: &str) -> Option<(JointId, TorqueKind)> {
         return Some((joint, TorqueKind::MocoControl));
     }
     let n = n.strip_suffix("_nm").unwrap_or(&n);
-    let name = n
-        .strip_prefix("tau_")
-        .or_else(|| n.strip_suffix("_tau"))?;
+    let name = n.strip_prefix("tau_").or_else(|| n.strip_suffix("_tau"))?;
     JointId::from_name(name).map(|j| (j, TorqueKind::NewtonMetres))
 }
 
@@ -128,9 +126,18 @@ mod tests {
         for (label, want) in [
             ("tau_knee", Some((JointId::Knee, TorqueKind::NewtonMetres))),
             ("TAU_HIP_NM", Some((JointId::Hip, TorqueKind::NewtonMetres))),
-            ("elbow_tau", Some((JointId::Elbow, TorqueKind::NewtonMetres))),
-            ("ankle_tau_nm", Some((JointId::Ankle, TorqueKind::NewtonMetres))),
-            ("/forceset/shoulder_torque", Some((JointId::Shoulder, TorqueKind::MocoControl))),
+            (
+                "elbow_tau",
+                Some((JointId::Elbow, TorqueKind::NewtonMetres)),
+            ),
+            (
+                "ankle_tau_nm",
+                Some((JointId::Ankle, TorqueKind::NewtonMetres)),
+            ),
+            (
+                "/forceset/shoulder_torque",
+                Some((JointId::Shoulder, TorqueKind::MocoControl)),
+            ),
             ("/forceset/container_wrist", None),
             ("tau_neck", None),
             ("knee", None),

@@ -13,12 +13,12 @@
 use crate::body::{BodyModel, JointId, JOINT_COUNT};
 use crate::dynamics::scalar::{Dual, Real, V2};
 use crate::dynamics::{dynamics, HeldLoad, GRAVITY_M_S2};
+use crate::error::{Error, Result};
 use crate::plan::collision::{
     body_clearance_points, container_obstacles, level_box_slab_gap, obstacle_distances,
     outline_points, signed_distance_to_box, signed_distance_to_slab, slab_deficit, BodyShape, Slab,
 };
 use crate::plan::limits::JointLimits;
-use crate::error::{Error, Result};
 use crate::plan::motion::{frame_times, BasisValues, MotionBasis, MAX_PARAMS_PER_JOINT};
 use crate::plan::planner::ConstraintReport;
 use crate::plan::sqp::{Evaluation, NonlinearProgram};
