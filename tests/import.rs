@@ -231,6 +231,47 @@ fn a_plan_exported_as_sto_comes_back_with_its_torques_and_passes_check() {
     assert_eq!(o.status.code(), Some(0));
 }
 
+/// The same plan.sto low-passed at 6 Hz on the way in: recorded, zero phase (a lag would move
+/// the torques everywhere), and the plan's torques kept within 1 % of each joint's largest
+/// beyond 0.2 s from either end (measured 0.5 %; at the end frames the reflected ends pull the
+/// accelerations toward zero).
+#[test]
+fn a_filtered_import_keeps_the_motion_away_from_its_ends() {
+    let dir = scratch("filtered");
+    let o = liftsim(&[
+        "import",
+        s(&default_plan().join("plan.sto")),
+        "--task",
+        s(&default_task()),
+        "--filter-hz",
+        "6",
+        "-o",
+        s(&dir),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let imported = json(&dir.join("plan.json"));
+    assert_eq!(imported["import"]["filter_hz"], 6.0);
+    assert_eq!(imported["import"]["filter_evened_samples"], false);
+    let planned = json(&default_plan().join("plan.json"));
+    let (a, b) = (frames(&planned), frames(&imported));
+    let t_end = a[a.len() - 1]["t"].as_f64().unwrap();
+    for j in 0..5 {
+        let peak = a.iter().map(|f| at(&f["tau"], j).abs()).fold(0.0, f64::max);
+        let inner = a
+            .iter()
+            .zip(b)
+            .filter(|(f, _)| (0.2..=t_end - 0.2).contains(&f["t"].as_f64().unwrap()))
+            .map(|(x, y)| (at(&x["tau"], j) - at(&y["tau"], j)).abs())
+            .fold(0.0, f64::max);
+        assert!(inner <= 0.01 * peak, "{}: {inner} N m of {peak}", JOINTS[j]);
+    }
+}
+
 /// The default plan's arms swung back and down (shoulder -20 deg, elbow -60 deg at the peak of
 /// a smooth bump over 0.05 to 0.45 s): the hands carry the box back through the shins. The
 /// constraint report says so before any simulation, and MuJoCo finds the box in the shank.

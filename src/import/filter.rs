@@ -12,6 +12,12 @@
 //! rest, zero at both ends, is extended at each end by its point reflection about the end
 //! (`-r_k`, as MATLAB's and SciPy's `filtfilt` extend a signal) over [`padding`] samples, and
 //! each pass starts at rest.
+//!
+//! The reflection flips the curvature at each end, so the filtered acceleration there is pulled
+//! toward zero: a trial should start and end at rest, as measured trials do. liftsim's default
+//! plan, which starts from rest already accelerating (1.9 rad/s^2 at the ankle), filtered at
+//! 6 Hz keeps its torques within 0.5 % of each joint's largest beyond 0.16 s from either end,
+//! but moves them by up to 60 % at the end frames.
 
 use biquad::{Biquad, Coefficients, DirectForm2Transposed, Type, Q_BUTTERWORTH_F64};
 
