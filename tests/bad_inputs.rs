@@ -1,4 +1,4 @@
-//! Hardened inputs (issue 6, section 3): one case per class of bad input, through the command
+//! Hardened inputs: one case per class of bad input, through the command
 //! line. Each must exit 2 with a message that names the file (or option), the field and the
 //! problem, must not panic, and must leave its output folder without a single file.
 

@@ -1,4 +1,4 @@
-//! `liftsim sweep` and `liftsim batch` (issue 6, section 1): the sweep's cross product, a batch
+//! `liftsim sweep` and `liftsim batch`: the sweep's cross product, a batch
 //! that records a bad task and finishes the others, resuming, sharding and merging, and the
 //! command line's exit codes.
 

@@ -1,4 +1,4 @@
-//! `liftsim check` (issue 4, section 2) as a command: bad tolerance files exit 2 and the JSON
+//! `liftsim check` as a command: bad tolerance files exit 2 and the JSON
 //! report has exactly the specified top-level keys. The checks themselves, on good plans and
 //! injected faults, are proved in `tests/check_sweep.rs`.
 
@@ -43,7 +43,7 @@ fn the_command_writes_the_json_report_and_refuses_bad_tolerance_files() {
     assert_eq!(v["pass"].as_bool().unwrap(), code == 0);
     for c in v["checks"].as_array().unwrap() {
         let k: Vec<&str> = c.as_object().unwrap().keys().map(|k| k.as_str()).collect();
-        // The issue's six fields, then `bound`, an extension.
+        // The report's first six fields, then `bound`, an extension.
         assert_eq!(
             k,
             ["name", "pass", "value", "limit", "unit", "detail", "bound"]

@@ -1,4 +1,4 @@
-//! The validator's own proof (issue 4, section 3): good plans of the paper's four tasks and of
+//! The validator's own proof: good plans of the paper's four tasks and of
 //! the default task pass every check, each injected fault fails the check meant to catch it,
 //! and the default tolerances separate the two. The test prints the separation table (the
 //! README quotes it): per check, the worst value over the good plans, the limit, and the

@@ -1,4 +1,4 @@
-//! `liftsim compare` (issue 5, section 2) end to end: hand-computed sums of squares and
+//! `liftsim compare` end to end: hand-computed sums of squares and
 //! discordant pairs, a plan against itself and against its own `plan.sto`, degrees against
 //! radians, OpenSim names with their sign conversions, time windows, and bad input exiting 2.
 

@@ -1,4 +1,4 @@
-//! Property test of the input parsers (issue 6, section 3): task files (TOML and JSON), plan
+//! Property test of the input parsers: task files (TOML and JSON), plan
 //! files and tolerance files, mutated at random (truncated, bytes overwritten, numbers replaced
 //! by extreme or non-finite values, lines dropped or repeated), must parse or fail with an
 //! error, never panic; a task that parses must also validate or fail cleanly, and one that

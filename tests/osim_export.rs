@@ -1,4 +1,4 @@
-//! `liftsim model --format osim` (issue 6, section 2): the OpenSim model loads in OpenSim 4.6,
+//! `liftsim model --format osim`: the OpenSim model loads in OpenSim 4.6,
 //! has the subject's mass, liftsim's coordinates in liftsim's order and sign, actuators whose
 //! optimal force is the joint's strength, puts the container where liftsim puts it, and its
 //! inverse dynamics reproduces liftsim's. OpenSim comes from PyPI (`pip install

@@ -1,4 +1,4 @@
-//! Forward simulation of a plan in MuJoCo (issue 4, section 1): a plan written to plan.json and
+//! Forward simulation of a plan in MuJoCo: a plan written to plan.json and
 //! read back tracks in simulation with little feedback; a plan with wrong hip torques needs
 //! clearly more; bad plan files are refused with errors that name the file.
 

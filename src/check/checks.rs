@@ -15,7 +15,7 @@ use crate::sim::Engine;
 pub struct CheckOptions {
     /// Factor on the container's mass in the simulation only (default 1): the plan's own
     /// model, and so the dynamics-consistency check, keep the planned mass. For the
-    /// validator's fault tests (issue 4, section 3: the container 30 % heavier than planned).
+    /// validator's fault tests (`tests/check_sweep.rs`: the container 30 % heavier than planned).
     pub container_mass_scale: f64,
 }
 

@@ -1,4 +1,4 @@
-//! `liftsim check`: simulate a plan in MuJoCo and check it (issue 4, section 2).
+//! `liftsim check`: simulate a plan in MuJoCo and check it.
 //!
 //! The plan is played with the weak-PD tracking run of [`crate::sim::playback`] on the plan's
 //! MJCF ([`crate::sim::playback::plan_mjcf`]: free foot, every contact, the container on its

@@ -36,7 +36,7 @@ pub struct Check {
     /// Where and when, and how the value was found.
     pub detail: String,
     /// Upper (value <= limit) or lower (value >= limit) bound; `bound` in the JSON, an
-    /// addition to the fields the issue named.
+    /// addition to the report's first six fields.
     pub bound: Bound,
 }
 

@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 /// must be positive and finite.
 ///
 /// **How the defaults were chosen.** `tests/check_sweep.rs` plans the paper's four tasks and the
-/// default task, checks the good plans and 32 injected faults (issue 4, section 3), and requires
+/// default task, checks the good plans and 32 injected faults and requires
 /// every good plan to pass and every fault to fail the check meant to catch it; the README
 /// quotes its table. Each limit sits between the worst good plan and the mildest fault that the
 /// check must catch, or, where no fault is aimed at a check, at a physical bound with a margin

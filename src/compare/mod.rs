@@ -1,4 +1,4 @@
-//! `liftsim compare` (issue 5, section 2): a predicted motion against a measured one, joint by
+//! `liftsim compare`: a predicted motion against a measured one, joint by
 //! joint, with the evaluation tools of Hsiang & Ayoub (1994): the sum of squared differences
 //! over equal stages and the number of discordant pairs ([`metrics`]), plus RMS error and
 //! Pearson correlation.

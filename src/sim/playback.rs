@@ -1,5 +1,5 @@
 //! Forward simulation of a plan in MuJoCo: the planned torques played as motor controls on the
-//! free-standing body (issue 4, section 1).
+//! free-standing body.
 //!
 //! **Model.** The MJCF of the plan's subject and task from the same generator as
 //! `liftsim model --task` ([`build_scene`] and [`to_mjcf`] with the default options): the foot
