@@ -268,7 +268,7 @@ fn a_level_box_held_off_its_centre_loads_each_joint_with_its_weight_at_the_box_c
             // Holding a weight ahead of a joint takes -m g arm about +y: an extension torque at
             // the ankle and hip (+y axes), the opposite sign at the knee, shoulder and elbow
             // (-y axes).
-            let expected = c.mass_kg * G * arm * j.axis_sign() * -1.0;
+            let expected = -(c.mass_kg * G * arm * j.axis_sign());
             let got = with[j.index()] - without[j.index()];
             assert!(
                 (got - expected).abs() < 1e-9 * (1.0 + expected.abs()),

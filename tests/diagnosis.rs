@@ -84,7 +84,12 @@ fn diagnosed_and_fixed(name: &str, text: &str, cause: &str) -> Value {
     let dir = scratch(name);
     let (o, out) = plan(&dir, name, text);
     let stdout = String::from_utf8_lossy(&o.stdout).to_string();
-    assert_eq!(o.status.code(), Some(1), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_readable(&stdout);
     let json = plan_json(&out);
     assert_eq!(json["status"], "infeasible");
@@ -139,10 +144,7 @@ fn a_box_on_the_toes_is_refused_with_the_distance_that_clears_them() {
 
 #[test]
 fn too_short_a_time_says_which_joint_is_too_fast_and_how_much_time_makes_it() {
-    let d = diagnosed(
-        "fast",
-        &edited("duration_s = 1.2", "duration_s = 0.6"),
-    );
+    let d = diagnosed("fast", &edited("duration_s = 1.2", "duration_s = 0.6"));
     // At half the time the joints would move faster than their bounds allow (the solver may
     // name another limit the rushed motion breaks as the binding one), and more time is among
     // the changes that make the lift.
@@ -173,7 +175,10 @@ fn too_heavy_a_box_says_what_gives_way_and_the_load_that_can_be_lifted() {
     // 40 kg cannot even be held at rest where the box is set down: refused from the end
     // posture, in milliseconds, before any motion.
     let summary = d["summary"].as_str().unwrap();
-    assert!(summary.contains("strength") && summary.contains(" %"), "{summary}");
+    assert!(
+        summary.contains("strength") && summary.contains(" %"),
+        "{summary}"
+    );
     assert_eq!(d["change"]["variable"], "container.mass_kg");
     assert!(d["change"]["to"].as_f64().unwrap() < 40.0);
 }
@@ -181,12 +186,18 @@ fn too_heavy_a_box_says_what_gives_way_and_the_load_that_can_be_lifted() {
 #[test]
 fn a_box_resting_inside_the_other_table_is_bad_input() {
     let dir = scratch("inside");
-    let text = edited("surface_height_m = 0.76", "surface_height_m = 0.2")
-        .replacen("distance_m = 0.72", "distance_m = 0.5", 1);
+    let text = edited("surface_height_m = 0.76", "surface_height_m = 0.2").replacen(
+        "distance_m = 0.72",
+        "distance_m = 0.5",
+        1,
+    );
     let (o, out) = plan(&dir, "inside", &text);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("inside the destination surface"), "{stderr}");
+    assert!(
+        stderr.contains("inside the destination surface"),
+        "{stderr}"
+    );
     assert_readable(&stderr);
     assert!(!out.join("plan.json").exists());
     std::fs::remove_dir_all(&dir).unwrap();

@@ -9,12 +9,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+use liftsim::body::subject::Sex;
 use liftsim::check::{check_plan, CheckOptions, Tolerances};
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
 use liftsim::plan::read::read_plan;
 use liftsim::plan::suggest::suggest_changes;
-use liftsim::body::subject::Sex;
 use liftsim::task::Task;
 
 /// Least share of the suite that must solve and pass `check`.
@@ -32,7 +32,9 @@ const PERTURBATIONS: [(&str, Perturb); 11] = [
     ("load -2 kg", |t| t.container.mass_kg -= 2.0),
     ("origin +2 cm", |t| t.origin.distance_m += 0.02),
     ("origin -2 cm", |t| t.origin.distance_m -= 0.02),
-    ("destination 3 cm nearer", |t| t.destination.distance_m -= 0.03),
+    ("destination 3 cm nearer", |t| {
+        t.destination.distance_m -= 0.03
+    }),
     ("destination 3 cm higher", |t| {
         t.destination.surface_height_m += 0.03
     }),
@@ -83,8 +85,7 @@ fn run_case(case: String, task: &Task, dir: &Path) -> Outcome {
         std::fs::create_dir_all(dir).unwrap();
         write_plan(&plan, dir).unwrap();
         let input = read_plan(&dir.join("plan.json")).unwrap();
-        let report =
-            check_plan(&input, &Tolerances::default(), &CheckOptions::default()).unwrap();
+        let report = check_plan(&input, &Tolerances::default(), &CheckOptions::default()).unwrap();
         failing = report
             .checks
             .iter()
@@ -129,7 +130,9 @@ fn small_changes_of_the_shipped_tasks_still_plan_and_pass_check() {
     outcomes.sort_by_key(|(i, _)| *i);
     let passed = outcomes.iter().filter(|(_, o)| o.passed()).count();
     let solved = outcomes.iter().filter(|(_, o)| o.plan.is_solved()).count();
-    println!("perturbation suite: {solved}/{total} solved, {passed}/{total} solved and passed check");
+    println!(
+        "perturbation suite: {solved}/{total} solved, {passed}/{total} solved and passed check"
+    );
     for (_, o) in &outcomes {
         if !o.passed() {
             println!(
@@ -154,14 +157,22 @@ fn small_changes_of_the_shipped_tasks_still_plan_and_pass_check() {
             undiagnosed.push(format!("{}: solved but fails check", o.case));
             continue;
         }
-        let mut d = o.plan.diagnosis.clone().expect("a plan that did not solve has a diagnosis");
+        let mut d = o
+            .plan
+            .diagnosis
+            .clone()
+            .expect("a plan that did not solve has a diagnosis");
         suggest_changes(&o.task, &PlanOptions::default(), &mut d);
         println!("  diagnosis of {}: {}", o.case, d.one_line());
         match d.change {
             Some(c) => {
                 let changed = plan_task(&c.apply(&o.task), &PlanOptions::default()).unwrap();
                 if !changed.is_solved() {
-                    undiagnosed.push(format!("{}: the change '{}' does not solve", o.case, c.words()));
+                    undiagnosed.push(format!(
+                        "{}: the change '{}' does not solve",
+                        o.case,
+                        c.words()
+                    ));
                 }
             }
             None => undiagnosed.push(format!("{}: no change found ({})", o.case, d.search)),

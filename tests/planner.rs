@@ -195,8 +195,14 @@ fn a_container_too_heavy_to_lift_ends_infeasible_naming_the_binding_constraint()
         "{detail}"
     );
     assert!(!plan.is_solved());
-    let d = plan.diagnosis.expect("a plan that did not solve has a diagnosis");
-    assert!(!d.summary.is_empty() && !d.summary.contains("scaled"), "{}", d.summary);
+    let d = plan
+        .diagnosis
+        .expect("a plan that did not solve has a diagnosis");
+    assert!(
+        !d.summary.is_empty() && !d.summary.contains("scaled"),
+        "{}",
+        d.summary
+    );
 }
 
 #[test]

@@ -14,7 +14,11 @@ pub fn diagnosis_lines(d: &Diagnosis) -> String {
             let _ = writeln!(out, "to make it feasible: {} (planned: solves)", c.words());
         }
         Some(c) => {
-            let _ = writeln!(out, "to make it feasible: {} (from the geometry)", c.words());
+            let _ = writeln!(
+                out,
+                "to make it feasible: {} (from the geometry)",
+                c.words()
+            );
         }
         None => {}
     }

@@ -58,6 +58,8 @@ fn li_text(li: f64) -> String {
     }
 }
 
+/// A row of the NIOSH table: its label, the value it shows of a station, and its decimals.
+type NioshRow = (&'static str, fn(&StationNiosh) -> f64, usize);
 /// The readable table: inputs and every multiplier at origin and destination, RWL, LI, risk.
 pub fn niosh_table(task: &Task, r: &NioshResult) -> String {
     let mut s = String::new();
@@ -79,7 +81,7 @@ pub fn niosh_table(task: &Task, r: &NioshResult) -> String {
         "", "origin", "destination"
     ));
     let (o, d) = (&r.origin, &r.destination);
-    let rows: [(&str, fn(&StationNiosh) -> f64, usize); 12] = [
+    let rows: [NioshRow; 12] = [
         ("H [cm]", |x| x.h_cm, 1),
         ("V [cm]", |x| x.v_cm, 1),
         ("D [cm]", |x| x.d_cm, 1),

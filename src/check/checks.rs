@@ -9,6 +9,7 @@ use crate::export::{to_mjcf, FootMount, MjcfOptions};
 use crate::plan::read::{interp, PlanInput};
 use crate::sim::playback::{task_mjcf, track_mjcf_observed, PlaybackOptions, SimRow};
 use crate::sim::Engine;
+use std::cmp::Ordering::{Equal, Less};
 
 /// Options of [`check_plan`] beyond the tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -290,7 +291,7 @@ pub fn check_plan(
                     .fold(f64::INFINITY, f64::min),
                 None => f64::INFINITY,
             };
-            if !(d <= worst) {
+            if !matches!(d.partial_cmp(&worst), Some(Less | Equal)) {
                 worst = d;
                 at = t;
             }
@@ -392,7 +393,7 @@ pub fn check_plan(
             let px = interp(frames, t, |f| f.com.map_or(f64::NAN, |c| c[0]));
             let pz = interp(frames, t, |f| f.com.map_or(f64::NAN, |c| c[1]));
             let d = (smp.com[k][0] - px).hypot(smp.com[k][1] - pz);
-            if !(d <= worst) {
+            if !matches!(d.partial_cmp(&worst), Some(Less | Equal)) {
                 (worst, at) = (d, t);
             }
         }
@@ -513,7 +514,7 @@ pub fn check_plan(
             for j in 0..JOINT_COUNT {
                 let s = interp(frames, t, |f| f.strength.map_or(f64::NAN, |s| s[j]));
                 let u = smp.tau_applied[k][j].abs() / s;
-                if !(u <= util[j]) {
+                if !matches!(u.partial_cmp(&util[j]), Some(Less | Equal)) {
                     (util[j], util_at[j]) = (u, t);
                 }
             }

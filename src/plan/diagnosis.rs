@@ -152,7 +152,9 @@ pub fn diagnose_solve(plan: &Plan, binding: Option<&str>) -> Diagnosis {
                 -relative_excess(c).min(1e6),
             )
         };
-        key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal)
+        key(a)
+            .partial_cmp(&key(b))
+            .unwrap_or(std::cmp::Ordering::Equal)
     });
     let limits: Vec<BrokenLimit> = broken
         .iter()
@@ -252,7 +254,11 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
         u => (1.0, u),
     };
     let (value, limit) = (c.worst * scale, c.limit * scale);
-    let past = if c.upper { value - limit } else { limit - value };
+    let past = if c.upper {
+        value - limit
+    } else {
+        limit - value
+    };
     let t = c.at_t_s;
     let parts: Vec<&str> = c.name.split('.').collect();
     let joint = parts.get(1).copied().unwrap_or("");
@@ -264,7 +270,9 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
                 "flexors"
             };
             let newton_metres = JointId::from_name(joint)
-                .and_then(|j| frame_at(frames, t).map(|f| (f.tau[j.index()], f.strength[j.index()])))
+                .and_then(|j| {
+                    frame_at(frames, t).map(|f| (f.tau[j.index()], f.strength[j.index()]))
+                })
                 .map(|(tau, s)| format!(" ({:.0} N m against {:.0} N m)", tau.abs(), s))
                 .unwrap_or_default();
             format!(
@@ -278,7 +286,11 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
             } else {
                 "centre of mass"
             };
-            let tip = if *side == "toe" { "forward" } else { "backward" };
+            let tip = if *side == "toe" {
+                "forward"
+            } else {
+                "backward"
+            };
             format!(
                 "the {what} would be {:.3} m past its {side} limit at t = {t:.2} s ({:.3} m from \
                  the ankle, the limit {:.3} m): the person would tip {tip}",
@@ -291,7 +303,11 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
             "the {joint} would reach {value:.1} deg at t = {t:.2} s, {:.1} deg past its {} of \
              {limit:.1} deg",
             past.abs(),
-            if *bound == "max" { "largest angle" } else { "smallest angle" }
+            if *bound == "max" {
+                "largest angle"
+            } else {
+                "smallest angle"
+            }
         ),
         [kind @ ("velocity" | "acceleration" | "jerk"), _, _] => format!(
             "the {joint}'s {kind} would reach {:.0} {unit} at t = {t:.2} s, {:.0} {unit} over \
@@ -300,12 +316,20 @@ fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
             past.abs(),
             limit.abs()
         ),
-        ["clearance", "body", part, surface] => {
-            clearance_words(&format!("the {part}"), &surface.replace('_', " "), value, limit, t)
-        }
-        ["clearance", rest @ ..] => {
-            clearance_words("the box", &rest.join(" ").replace('_', " "), value, limit, t)
-        }
+        ["clearance", "body", part, surface] => clearance_words(
+            &format!("the {part}"),
+            &surface.replace('_', " "),
+            value,
+            limit,
+            t,
+        ),
+        ["clearance", rest @ ..] => clearance_words(
+            "the box",
+            &rest.join(" ").replace('_', " "),
+            value,
+            limit,
+            t,
+        ),
         _ => format!(
             "{} reaches {value:.3} {unit} at t = {t:.2} s against its limit of {limit:.3} {unit}",
             c.name

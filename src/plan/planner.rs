@@ -40,6 +40,10 @@ impl StrengthFunction for StrengthModel {
 /// Joint angles [rad], in [`JointId::ALL`] order.
 type Angles = [f64; JOINT_COUNT];
 
+/// A starting guess: the motion's parameters [rad] and the via postures it passes, each with
+/// its time [s].
+type Guess = (Vec<f64>, Vec<(Angles, f64)>);
+
 /// Which solver plans the motion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverKind {
@@ -356,16 +360,16 @@ fn plan_with_preference(
     let strength = StrengthModel::new(&task.subject)?
         .with_static_only(options.static_strength)
         .with_constant(options.constant_strength);
-    let limits = joint_limits(&model, Some(task))?;
+    let limits = joint_limits(model, Some(task))?;
     let basis = MotionBasis::new(task.duration_s, options.jerk_free_end)?;
     // The hands keep the box level, as people do between a floor and a table.
-    let load = HeldLoad::level(&model, &task.container);
+    let load = HeldLoad::level(model, &task.container);
     let posture = task.posture.clone().unwrap_or_default();
     let mut resolved = task.clone();
     // The plan records the grip it was made with, whatever the defaults become.
     resolved.container = task.container.with_explicit_grip();
     let goal_at = |container_centre_m: (f64, f64), style| PostureGoal {
-        model: &model,
+        model,
         load,
         container: task.container,
         container_centre_m,
@@ -477,7 +481,7 @@ fn plan_with_preference(
 
     let problem_with = |settings: ProblemSettings| {
         LiftProblem::new(
-            &model,
+            model,
             load,
             task.container,
             basis,
@@ -509,7 +513,7 @@ fn plan_with_preference(
     };
     let mut next_path = 0;
     let mut blend_made = false;
-    let mut next_guess = || -> Result<Option<(Vec<f64>, Vec<(Angles, f64)>)>> {
+    let mut next_guess = || -> Result<Option<Guess>> {
         while next_path < paths.len() {
             let points = &paths[next_path];
             next_path += 1;

@@ -583,7 +583,11 @@ pub fn describe_failure(status: &SqpStatus) -> String {
         ["forearm_angle", bound] => format!(
             "the forearm cannot come within {degrees:.1} deg of the via point's {} angle: \
              give the lift more room around the table's edge",
-            if *bound == "max" { "largest" } else { "smallest" }
+            if *bound == "max" {
+                "largest"
+            } else {
+                "smallest"
+            }
         ),
         _ => format!("no posture meets {name}"),
     }

@@ -73,7 +73,12 @@ fn directions_for(cause: Cause) -> Vec<Direction> {
 /// relieves most cheaply.
 fn directions(diagnosis: &Diagnosis) -> Vec<Direction> {
     let mut causes = vec![diagnosis.cause];
-    causes.extend(diagnosis.limits.iter().map(|l| Cause::of_family(&l.constraint)));
+    causes.extend(
+        diagnosis
+            .limits
+            .iter()
+            .map(|l| Cause::of_family(&l.constraint)),
+    );
     let mut out: Vec<Direction> = Vec::new();
     for c in causes {
         for d in directions_for(c) {
@@ -89,7 +94,10 @@ fn directions(diagnosis: &Diagnosis) -> Vec<Direction> {
 fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
     let v = variable.value(task);
     let raw: Vec<f64> = match variable {
-        TaskVariable::Load => [0.1, 0.25, 0.5, 0.75].iter().map(|f| v * (1.0 - f)).collect(),
+        TaskVariable::Load => [0.1, 0.25, 0.5, 0.75]
+            .iter()
+            .map(|f| v * (1.0 - f))
+            .collect(),
         TaskVariable::Duration => [0.1, 0.25, 0.5, 1.0, 2.0]
             .iter()
             .map(|f| v * (1.0 + f))

@@ -100,7 +100,10 @@ impl DiagnosisText {
             cause: s(v, "cause").unwrap_or_default(),
             summary: s(v, "summary")?,
             change: v.get("change").and_then(|c| {
-                Some((words(c)?, c.get("verified").and_then(Value::as_bool) == Some(true)))
+                Some((
+                    words(c)?,
+                    c.get("verified").and_then(Value::as_bool) == Some(true),
+                ))
             }),
             alternatives: v
                 .get("alternatives")

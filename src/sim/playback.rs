@@ -200,6 +200,9 @@ pub struct Simulation {
     pub tracking: TrackingResult,
 }
 
+/// Called at every simulated instant with the row just recorded and the engine.
+type Observer<'a> = &'a mut dyn FnMut(&SimRow, &Engine);
+
 /// The plan's frames as interpolating curves (see the module notes).
 #[derive(Debug, Clone)]
 pub struct PlanTrack {
@@ -472,7 +475,7 @@ fn run(
     duration_s: f64,
     gains: Option<&PdGains>,
     stop_at_drift: Option<f64>,
-    mut observer: Option<&mut dyn FnMut(&SimRow, &Engine)>,
+    mut observer: Option<Observer>,
 ) -> Pass {
     let dt = e.timestep_s();
     let steps = (duration_s / dt).round() as usize;

@@ -92,7 +92,8 @@ impl Wrist {
         pitch += forearm_pitch(&std::array::from_fn(|j| qpos[joints.0[j]]));
         rate += forearm_pitch(&std::array::from_fn(|j| qvel[joints.1[j]]));
         let bias = data.qfrc_bias()[self.dof_adr];
-        let inertial = planned_qdd.map_or(0.0, |qdd| self.level_inertial_torque(data, joints.1, qdd));
+        let inertial =
+            planned_qdd.map_or(0.0, |qdd| self.level_inertial_torque(data, joints.1, qdd));
         data.ctrl_mut()[actuator] = bias + inertial - self.kp * pitch - self.kd * rate;
     }
 
@@ -118,9 +119,7 @@ impl Wrist {
             acc[joint_dofs[j]] = qdd[j];
         }
         acc[self.dof_adr] = -forearm_pitch(qdd);
-        (0..nv)
-            .map(|k| mass[self.dof_adr * nv + k] * acc[k])
-            .sum()
+        (0..nv).map(|k| mass[self.dof_adr * nv + k] * acc[k]).sum()
     }
 }
 

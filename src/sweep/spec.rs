@@ -200,7 +200,11 @@ impl SweepSpec {
                          (data/population/nhanes_2021_2023_stature_mass.csv) does not give for \
                          {}; use some of {}",
                         sex.name(),
-                        known.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", ")
+                        known
+                            .iter()
+                            .map(|k| k.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ));
                 }
             }
