@@ -5,7 +5,8 @@
 
 use std::path::Path;
 
-use liftsim::app::model_export::{build_scene, write_models, ModelFormat};
+use liftsim::app::model_export::{write_models, ModelFormat};
+use liftsim::export::build_scene;
 use liftsim::check::{check_plan, CheckOptions, Tolerances};
 use liftsim::plan::files::write_plan;
 use liftsim::plan::limits::task_model;

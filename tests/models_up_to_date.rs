@@ -1,7 +1,8 @@
 //! `models/` holds the generated URDF, MJCF and OpenSim models of the 50th-percentile man and woman; this test
 //! fails when they are out of date with the generator (regenerate with `make models`).
 
-use liftsim::app::model_export::{build_scene, MJCF_FILE, OSIM_FILE, URDF_FILE};
+use liftsim::app::model_export::{MJCF_FILE, OSIM_FILE, URDF_FILE};
+use liftsim::export::build_scene;
 use liftsim::body::{BodyModel, Sex, Subject};
 use liftsim::export::{to_mjcf, to_osim, to_urdf, MjcfOptions};
 

@@ -3,7 +3,8 @@
 //! writes (container link included) for a box held at its centre, and on the simulation's MJCF
 //! (the box on its hinge, held level) for the default box held by its top edges.
 
-use liftsim::app::model_export::{build_scene, write_models, ModelFormat};
+use liftsim::app::model_export::{write_models, ModelFormat};
+use liftsim::export::build_scene;
 use liftsim::body::{BodyModel, JOINT_COUNT};
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
 use liftsim::sim::Engine;

@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use crate::app::model_export::{build_scene, write_models, ModelFormat};
+use crate::app::model_export::{write_models, ModelFormat};
+use crate::export::build_scene;
 use crate::app::niosh_report::niosh_line;
 use crate::app::report::run_report;
 use crate::app::simulate::run_simulate;

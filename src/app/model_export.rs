@@ -3,11 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::body::BodyModel;
 use crate::error::{Error, Result};
 use crate::export::{to_mjcf, to_osim, to_urdf, MjcfOptions, Scene};
 use crate::output::write_atomic;
-use crate::task::Task;
 
 /// Which formats to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,14 +46,6 @@ pub const URDF_FILE: &str = "liftsim.urdf";
 pub const MJCF_FILE: &str = "liftsim.xml";
 /// File name of the OpenSim model inside an output folder.
 pub const OSIM_FILE: &str = "liftsim.osim";
-
-/// The scene of a subject's model, with the task's container and surfaces when given.
-pub fn build_scene(model: BodyModel, task: Option<&Task>) -> Scene {
-    match task {
-        Some(t) => Scene::from_task(model, t),
-        None => Scene::body_only(model),
-    }
-}
 
 /// Writes the requested formats of `scene` into `dir`; returns the paths written.
 pub fn write_models(scene: &Scene, format: ModelFormat, dir: &Path) -> Result<Vec<PathBuf>> {

@@ -1,6 +1,6 @@
 //! The measurements and checks of `liftsim check` (see the module notes of [`crate::check`]).
 
-use crate::app::model_export::build_scene;
+use crate::export::build_scene;
 use crate::body::{JointId, JOINT_COUNT};
 use crate::check::report::{Check, CheckReport, JointFigures};
 use crate::check::tolerances::Tolerances;

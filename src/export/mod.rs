@@ -9,5 +9,5 @@ pub mod xml;
 
 pub use mjcf::{to_mjcf, FootMount, MjcfOptions};
 pub use osim::to_osim;
-pub use scene::{HeldContainer, Scene, SurfaceSlab};
+pub use scene::{build_scene, HeldContainer, Scene, SurfaceSlab};
 pub use urdf::to_urdf;

@@ -127,3 +127,11 @@ fn slab(name: &str, st: &Station, c: &Container) -> Option<SurfaceSlab> {
         breadth_m: (c.length_m + 0.4).max(1.0),
     })
 }
+
+/// The scene of a subject's model, with the task's container and surfaces when given.
+pub fn build_scene(model: BodyModel, task: Option<&Task>) -> Scene {
+    match task {
+        Some(t) => Scene::from_task(model, t),
+        None => Scene::body_only(model),
+    }
+}

@@ -38,7 +38,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::app::model_export::build_scene;
+use crate::export::build_scene;
 use crate::body::{BodyModel, JointId, JOINT_COUNT};
 use crate::error::{Error, Result};
 use crate::export::{to_mjcf, MjcfOptions};
