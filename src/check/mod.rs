@@ -17,9 +17,14 @@
 //!
 //! [`run_check`] is what `liftsim check` calls; it writes `check.json` beside the plan.
 
+mod balance;
 pub mod checks;
+mod collisions;
+mod dynamics;
 pub mod report;
+mod samples;
 pub mod tolerances;
+mod tracking;
 
 use std::path::{Path, PathBuf};
 
