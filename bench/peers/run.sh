@@ -53,6 +53,17 @@ MOCO_TASK=${MOCO_TASK:-paper_fk_a}
 c=$OUT/$MOCO_TASK/constant
 bench/.venv/opensim/bin/python bench/peers/moco_lift.py "$c/run1/plan.json" "$c/model/liftsim.osim" \
   "$c/moco.json" >/dev/null
+# Moco's solution imported and checked in MuJoCo, beside the check of liftsim's own plan (check
+# exits 1 when a check fails: that is a result here, not an error).
+if [ -f "$c/moco_solution.sto" ]; then
+  rm -rf "$c/moco_import"
+  "$LIFTSIM" import "$c/moco_solution.sto" --task "$c/task.json" --constant-strength \
+    -o "$c/moco_import" > "$c/moco_import.txt"
+  "$LIFTSIM" check "$c/moco_import/plan.json" > "$c/moco_import/check.txt" || true
+  "$LIFTSIM" simulate "$c/moco_import/plan.json" --foot-contacts-only -o "$c/moco_import/foot_only" \
+    > "$c/moco_import/foot_only.txt"
+  "$LIFTSIM" check "$c/run1/plan.json" > "$c/run1/check.txt" || true
+fi
 bench/.venv/peers/bin/python bench/peers/write_benchmarks.py "$OUT" "${TASKS[@]}" > BENCHMARKS.md.partial
 mv BENCHMARKS.md.partial BENCHMARKS.md
 echo "make peers: wrote $ROOT/BENCHMARKS.md"

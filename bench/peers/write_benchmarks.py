@@ -69,6 +69,7 @@ def main(out, tasks):
     print(f"\nPinocchio {r['pinocchio']['version']}, MuJoCo {r['mujoco']['version']}.")
     casadi_table(out, tasks)
     moco_table(out, tasks)
+    moco_check_table(out, tasks)
 
 
 def moco_table(out, tasks):
@@ -141,6 +142,79 @@ def moco_table(out, tasks):
         print(f"| {t} | ({d[0]:+.3f}, {d[1]:+.3f}) | {lift[0]['objective']:.4f} | {obj_s} | {m['status']} | {m.get('iterations', '-')} | {cop_s} "
               f"| {lim[0]:.3f} .. {lim[1]:.3f} | {m['balance_rows_error_at_plan_m']:.1e} | {m['qdd_rel_error_at_plan']:.1e} | {over_s} | {floor_s} | {acc_s} | {tilt_s} | {med:.2f} | {m['solve_s']:.1f} | {m['solve_s'] / med:.0f} |")
     print(f"\n{first['opensim']}.")
+
+
+def fmt(v):
+    """A check value in 3 significant digits; n/a where check.json has none (an infinite value:
+    the foot off the floor)."""
+    if v is None:
+        return "n/a"
+    if abs(v) == float("inf"):
+        return "inf" if v > 0 else "-inf"
+    return f"{v:.3g}"
+
+
+def foot_only_share(path):
+    """The feedback share of all joints that `liftsim simulate` printed into `path`, or None."""
+    if not os.path.exists(path):
+        return None
+    for line in open(path):
+        if "feedback share, all joints:" in line:
+            return line.split(":", 1)[1].strip()
+    return None
+
+
+def moco_check_table(out, tasks):
+    """`liftsim check` of Moco's solution, imported with `liftsim import`, beside the check of
+    liftsim's own plan of the same task (both with constant strength), and the limits of
+    liftsim's problem that the imported motion breaks (its constraint report)."""
+    print("\n## Moco's solution checked in MuJoCo\n")
+    runs = [t for t in tasks if os.path.exists(f"{out}/{t}/constant/moco_import/check.json")]
+    if not runs:
+        print("Not measured in this run (no Moco solution to import).")
+        return
+    print("Moco's solution (`moco_solution.sto`: its states, and its controls times the actuators'")
+    print("optimal forces as the torques) imported by `liftsim import --constant-strength` for the same")
+    print("task, and checked by `liftsim check` exactly as liftsim's own plan of it (`--constant-strength`,")
+    print("the plan Moco started from), which stands beside it. The import reads the solution at")
+    print("liftsim's 60 frames (7-point local polynomials for the velocities, accelerations and jerks) and")
+    print("keeps Moco's torques: `dynamics.mj_inverse` is how far they are from MuJoCo's inverse dynamics")
+    print("of the motion so read (largest at the last frame, where Moco's controls change fastest and the")
+    print("stencil is one-sided). The simulation plays those torques with the weak PD tracking of `check`,")
+    print("with every contact of the MJCF: where the box meets the body, the contact forces throw the")
+    print("lift off its path, so the tracking and balance checks fail after it (n/a: no value, the foot")
+    print("off the floor).", end="")
+    for t in runs:
+        share = foot_only_share(f"{out}/{t}/constant/moco_import/foot_only.txt")
+        if share:
+            print(f" With the foot's contacts alone (`liftsim simulate --foot-contacts-only`), the same")
+            print(f"torques track {t}'s Moco motion with a feedback share of {share} (the tolerance is 3.5 %):")
+            print("Moco's torques and motion agree; its box goes through the body.", end="")
+    print("\n")
+    for t in runs:
+        c = f"{out}/{t}/constant"
+        own = {k["name"]: k for k in json.load(open(f"{c}/run1/check.json"))["checks"]}
+        moco = {k["name"]: k for k in json.load(open(f"{c}/moco_import/check.json"))["checks"]}
+        print(f"### {t}\n")
+        print("| check | limit | unit | liftsim's plan | pass | Moco's solution | pass | Moco: where / when |")
+        print("|---|---|---|---|---|---|---|---|")
+        for name, m in moco.items():
+            o = own.get(name, {})
+            bound = "<=" if m.get("bound") == "upper" else ">="
+            detail = m["detail"].replace("|", "\\|")
+            if len(detail) > 160:
+                detail = detail[:157] + "..."
+            print(f"| {name} | {bound} {fmt(m['limit'])} | {m['unit']} | {fmt(o.get('value'))} | "
+                  f"{'pass' if o.get('pass') else 'FAIL'} | {fmt(m['value'])} | {'pass' if m['pass'] else 'FAIL'} | {detail} |")
+        plan = json.load(open(f"{c}/moco_import/plan.json"))
+        d = plan.get("diagnosis")
+        if d:
+            print(f"\nThe planner's limits the imported Moco motion breaks, before any simulation ({len(d['limits'])}):\n")
+            for l in d["limits"]:
+                print(f"- `{l['constraint']}`: {l['words']}")
+        else:
+            print("\nThe imported Moco motion is within every limit of the planner.")
+        print()
 
 
 def casadi_table(out, tasks):
