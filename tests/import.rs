@@ -1,4 +1,4 @@
-//! `liftsim import` (issue 14) end to end: a plan's own angles come back with its torques and
+//! `liftsim import` end to end: a plan's own angles come back with its torques and
 //! pass `check`; a box driven through the shins breaks clearance and fails `collisions`;
 //! malformed files exit 2 naming the line and column and write nothing; torques from a file are
 //! checked against MuJoCo's inverse dynamics, not trusted.

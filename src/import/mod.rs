@@ -1,4 +1,4 @@
-//! `liftsim import` (issue 14): a lift from elsewhere (a Moco or other optimizer's solution, a
+//! `liftsim import`: a lift from elsewhere (a Moco or other optimizer's solution, a
 //! motion-capture trial after inverse kinematics, a hand-made keyframe motion) as a liftsim
 //! plan, so that `simulate`, `check`, `report` and `compare` take it unchanged.
 //!
