@@ -203,7 +203,12 @@ fn plan_section(d: &ReportData) -> String {
         h,
         r#"<p>Solver <b>{}</b>, status <b class="{}">{}</b>{}; objective {} s (integral of the summed squared utilisation ratios); {} iterations; {} s to solve.</p>"#,
         esc(if m.solver.is_empty() { "?" } else { &m.solver }),
-        if m.status == "solved" { "pass" } else { "fail" },
+        // An imported motion is neither solved nor failed: its limits are in the table below.
+        match m.status.as_str() {
+            "solved" => "pass",
+            "imported" => "",
+            _ => "fail",
+        },
         esc(if m.status.is_empty() {
             "unknown"
         } else {
