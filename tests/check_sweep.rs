@@ -1,7 +1,7 @@
 //! The validator's own proof: good plans of the paper's four tasks and of
 //! the default task pass every check, each injected fault fails the check meant to catch it,
 //! and the default tolerances separate the two. The test prints the separation table (the
-//! README quotes it): per check, the worst value over the good plans, the limit, and the
+//! page docs/simulate-and-check.md quotes it): per check, the worst value over the good plans, the limit, and the
 //! mildest value over the faults that check must catch.
 //!
 //! Run with `cargo test --release --test check_sweep -- --nocapture` to see the table.

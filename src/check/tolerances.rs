@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 ///
 /// **How the defaults were chosen.** `tests/check_sweep.rs` plans the paper's four tasks and the
 /// default task, checks the good plans and 32 injected faults and requires
-/// every good plan to pass and every fault to fail the check meant to catch it; the README
+/// every good plan to pass and every fault to fail the check meant to catch it; docs/simulate-and-check.md
 /// quotes its table. Each limit sits between the worst good plan and the mildest fault that the
 /// check must catch, or, where no fault is aimed at a check, at a physical bound with a margin
 /// of 3 to 10 over the worst good plan. "Good" below is the worst value over the five good
