@@ -8,8 +8,7 @@ use serde_json::{json, Map, Value};
 
 use crate::body::JointId;
 use crate::compare::{
-    compare, read_motion, AngleUnit, CompareOptions, Comparison, Motion, OpenSimModel, ReadOptions,
-    Window, DEFAULT_STAGES,
+    compare, read_motion, CompareOptions, Comparison, Motion, ReadOptions, Window, DEFAULT_STAGES,
 };
 use crate::error::{Error, Result};
 
@@ -86,25 +85,7 @@ fn parse_joints(text: &str) -> Result<Vec<JointId>> {
 
 /// Reads both motions, compares them and returns the report (table, or JSON with `--json`).
 pub fn run_compare(args: &CompareArgs) -> Result<String> {
-    let read = ReadOptions {
-        units: args
-            .units
-            .as_deref()
-            .map(|u| {
-                AngleUnit::parse(u)
-                    .ok_or_else(|| Error::out_of_range("--units", u, "give deg or rad"))
-            })
-            .transpose()?,
-        opensim_model: args
-            .opensim_model
-            .as_deref()
-            .map(|m| {
-                OpenSimModel::parse(m).ok_or_else(|| {
-                    Error::out_of_range("--opensim-model", m, "give gait2392 or rajagopal")
-                })
-            })
-            .transpose()?,
-    };
+    let read = ReadOptions::from_flags(args.units.as_deref(), args.opensim_model.as_deref())?;
     let window = |own: &Option<String>, name: &str| -> Result<Option<Window>> {
         match (own, &args.window) {
             (Some(w), _) => Window::parse(w, name).map(Some),

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use crate::app::niosh_report::niosh_line;
-use crate::compare::{AngleUnit, OpenSimModel, ReadOptions};
+use crate::compare::ReadOptions;
 use crate::error::{Error, Result};
 use crate::import::files::write_imported;
 use crate::import::{import_motion, ImportOptions, Imported, StrengthChoice};
@@ -48,25 +48,7 @@ pub struct ImportArgs {
 /// The options of `args`; bad input for an unknown unit or model or a filter cutoff that is
 /// not a positive number.
 fn options(args: &ImportArgs) -> Result<ImportOptions> {
-    let read = ReadOptions {
-        units: args
-            .units
-            .as_deref()
-            .map(|u| {
-                AngleUnit::parse(u)
-                    .ok_or_else(|| Error::out_of_range("--units", u, "give deg or rad"))
-            })
-            .transpose()?,
-        opensim_model: args
-            .opensim_model
-            .as_deref()
-            .map(|m| {
-                OpenSimModel::parse(m).ok_or_else(|| {
-                    Error::out_of_range("--opensim-model", m, "give gait2392 or rajagopal")
-                })
-            })
-            .transpose()?,
-    };
+    let read = ReadOptions::from_flags(args.units.as_deref(), args.opensim_model.as_deref())?;
     if let Some(f) = args.filter_hz {
         if !(f.is_finite() && f > 0.0) {
             return Err(Error::out_of_range(

@@ -34,6 +34,28 @@ pub struct ReadOptions {
     pub opensim_model: Option<OpenSimModel>,
 }
 
+impl ReadOptions {
+    /// The options of the command-line flags `--units` (`deg` | `rad`) and `--opensim-model`
+    /// (`gait2392` | `rajagopal`); an unknown value is bad input naming its flag.
+    pub fn from_flags(units: Option<&str>, opensim_model: Option<&str>) -> Result<ReadOptions> {
+        Ok(ReadOptions {
+            units: units
+                .map(|u| {
+                    AngleUnit::parse(u)
+                        .ok_or_else(|| Error::out_of_range("--units", u, "give deg or rad"))
+                })
+                .transpose()?,
+            opensim_model: opensim_model
+                .map(|m| {
+                    OpenSimModel::parse(m).ok_or_else(|| {
+                        Error::out_of_range("--opensim-model", m, "give gait2392 or rajagopal")
+                    })
+                })
+                .transpose()?,
+        })
+    }
+}
+
 /// Reads a motion from `path`; the kind follows the extension.
 pub fn read_motion(path: &Path, options: &ReadOptions) -> Result<Motion> {
     let ext = path
