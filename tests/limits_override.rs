@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use liftsim::app::model_export::{write_models, ModelFormat};
-use liftsim::export::build_scene;
 use liftsim::check::{check_plan, CheckOptions, Tolerances};
+use liftsim::export::build_scene;
 use liftsim::plan::files::write_plan;
 use liftsim::plan::limits::task_model;
 use liftsim::plan::planner::{plan_task, PlanOptions};

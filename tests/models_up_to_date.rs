@@ -2,8 +2,8 @@
 //! fails when they are out of date with the generator (regenerate with `make models`).
 
 use liftsim::app::model_export::{MJCF_FILE, OSIM_FILE, URDF_FILE};
-use liftsim::export::build_scene;
 use liftsim::body::{BodyModel, Sex, Subject};
+use liftsim::export::build_scene;
 use liftsim::export::{to_mjcf, to_osim, to_urdf, MjcfOptions};
 
 #[test]

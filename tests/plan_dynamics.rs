@@ -4,8 +4,8 @@
 //! (the box on its hinge, held level) for the default box held by its top edges.
 
 use liftsim::app::model_export::{write_models, ModelFormat};
-use liftsim::export::build_scene;
 use liftsim::body::{BodyModel, JOINT_COUNT};
+use liftsim::export::build_scene;
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
 use liftsim::sim::Engine;
 use liftsim::task::GripPlace;

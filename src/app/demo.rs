@@ -5,11 +5,11 @@
 use std::path::Path;
 
 use crate::app::model_export::{write_models, ModelFormat};
-use crate::export::build_scene;
 use crate::app::niosh_report::niosh_line;
 use crate::app::report::run_report;
 use crate::app::simulate::run_simulate;
 use crate::app::summary::{engine_line, model_tables, standing_statics};
+use crate::export::build_scene;
 
 use crate::check::{run_check, CheckOptions};
 use crate::error::Result;

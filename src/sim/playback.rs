@@ -38,9 +38,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::export::build_scene;
 use crate::body::{BodyModel, JointId, JOINT_COUNT};
 use crate::error::{Error, Result};
+use crate::export::build_scene;
 use crate::export::{to_mjcf, MjcfOptions};
 use crate::output::write_files_atomic;
 use crate::plan::read::{PlanFrame, PlanInput};
