@@ -500,6 +500,14 @@ impl Task {
     }
 }
 
+/// The embedded default task (`data/tasks/default.toml`), the demo's lift.
+pub const DEFAULT_TASK_TOML: &str = include_str!("../data/tasks/default.toml");
+
+/// The embedded default task, parsed.
+pub fn default_task() -> Result<Task> {
+    Task::from_str_with_format(DEFAULT_TASK_TOML, Path::new("data/tasks/default.toml"))
+}
+
 fn finite(field: &str, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())

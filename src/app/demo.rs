@@ -17,15 +17,8 @@ use crate::plan::files::write_plan;
 use crate::plan::planner::{plan_task, Plan, PlanOptions};
 use crate::sim::playback::ContactSet;
 use crate::sim::Engine;
-use crate::task::Task;
 
-/// The embedded default task (`data/tasks/default.toml`).
-pub const DEFAULT_TASK_TOML: &str = include_str!("../../data/tasks/default.toml");
-
-/// The embedded default task, parsed.
-pub fn default_task() -> Result<Task> {
-    Task::from_str_with_format(DEFAULT_TASK_TOML, Path::new("data/tasks/default.toml"))
-}
+pub use crate::task::{default_task, DEFAULT_TASK_TOML};
 
 /// Runs the demo into `out_dir` and returns the text to print.
 pub fn run_demo(out_dir: &Path) -> Result<String> {

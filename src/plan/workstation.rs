@@ -192,8 +192,7 @@ mod tests {
     use super::*;
 
     fn task() -> Task {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/tasks/default.toml");
-        Task::from_file(&path).unwrap()
+        crate::task::default_task().unwrap()
     }
 
     #[test]

@@ -130,8 +130,7 @@ mod tests {
     use super::*;
 
     fn task() -> (BodyModel, Task) {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/tasks/default.toml");
-        let t = Task::from_file(&path).unwrap();
+        let t = crate::task::default_task().unwrap();
         (crate::plan::limits::task_model(&t).unwrap(), t)
     }
 

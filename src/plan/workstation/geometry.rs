@@ -255,8 +255,7 @@ mod tests {
     use crate::dynamics::ChainState;
 
     fn task(stature: f64) -> (BodyModel, Task) {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/tasks/default.toml");
-        let mut t = Task::from_file(&path).unwrap();
+        let mut t = crate::task::default_task().unwrap();
         t.subject.stature_m = stature;
         (crate::plan::limits::task_model(&t).unwrap(), t)
     }
