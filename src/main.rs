@@ -92,6 +92,10 @@ enum Command {
         /// 0.1; 0 is the paper's objective alone).
         #[arg(long, value_name = "W")]
         discomfort_weight: Option<f64>,
+        /// Weight of the box's squared jerk (over g per second) in the lift's objective
+        /// (default 0.05; 0 is the paper's objective alone).
+        #[arg(long, value_name = "W")]
+        box_jerk_weight: Option<f64>,
         /// For a lift that does not plan, skip the search for the smallest change of one task
         /// variable that makes it feasible (the diagnosis then says only what blocks it).
         #[arg(long)]
@@ -268,6 +272,7 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             static_strength,
             constant_strength,
             discomfort_weight,
+            box_jerk_weight,
             no_suggest,
             out,
         } => {
@@ -287,6 +292,16 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
                     ));
                 }
                 options.problem.discomfort_weight = w;
+            }
+            if let Some(w) = box_jerk_weight {
+                if !(w.is_finite() && w >= 0.0) {
+                    return Err(liftsim::error::Error::out_of_range(
+                        "--box-jerk-weight",
+                        format!("{w}"),
+                        "give a weight of 0 or more (0 is the paper's objective alone)",
+                    ));
+                }
+                options.problem.box_jerk_weight = w;
             }
             let task_path = task;
             let task = Task::from_file(&task_path)?;

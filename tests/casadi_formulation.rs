@@ -47,6 +47,7 @@ fn casadi_objective_and_constraints_at_liftsims_plan_equal_liftsims() {
         .arg(root.join("data/tasks/default.toml"))
         .arg("--constant-strength")
         .args(["--discomfort-weight", "0"])
+        .args(["--box-jerk-weight", "0"])
         .arg("-o")
         .arg(&dir));
     let plan: serde_json::Value =

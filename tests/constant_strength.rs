@@ -18,6 +18,7 @@ fn constant_strength_is_the_peak_at_every_frame_and_the_objective_follows_from_t
     };
     // The paper's objective alone, as the tools this mode is compared with have it.
     options.problem.discomfort_weight = 0.0;
+    options.problem.box_jerk_weight = 0.0;
     let plan = plan_task(&task, &options).unwrap();
     assert!(plan.is_solved(), "{} {:?}", plan.status, plan.status_detail);
     assert_eq!(plan.strength_model, "constant");

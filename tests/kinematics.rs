@@ -2,7 +2,7 @@
 //! against MuJoCo's body positions, the container pose and the whole-body centre of mass.
 
 use liftsim::body::{AnthropometrySource, BodyModel, JointId, Sex, Subject, JOINT_COUNT};
-use liftsim::dynamics::{ChainState, HeldLoad};
+use liftsim::dynamics::{Chain, ChainState, HeldLoad};
 use liftsim::export::{to_mjcf, FootMount, MjcfOptions, Scene};
 use liftsim::sim::Engine;
 use rand::rngs::SmallRng;
@@ -112,4 +112,55 @@ fn the_container_is_level_with_the_forearm_horizontal_and_its_mass_moves_the_com
     let expected_x =
         (without.x * m.total_mass_kg() + grip.x * c.mass_kg) / (m.total_mass_kg() + c.mass_kg);
     assert!((with.x - expected_x).abs() < 1e-12 && with.x > without.x);
+}
+
+#[test]
+fn container_jerk_is_the_time_derivative_of_its_acceleration() {
+    // A smooth motion of every joint: q_j(t) = a_j sin(w_j t + p_j), with its exact
+    // derivatives. The jerk of the box (level and welded) must match a central difference of
+    // its acceleration in time.
+    let m = BodyModel::new(&Subject::median(Sex::Male)).unwrap();
+    let c = liftsim::task::Container {
+        length_m: 0.43,
+        width_m: 0.28,
+        height_m: 0.22,
+        mass_kg: 10.5,
+        grip: liftsim::task::GripPlace::TopEdges,
+        grip_height_m: None,
+        grip_offset_m: None,
+    };
+    let level = HeldLoad::level(&m, &c);
+    let welded = HeldLoad::from_container(&m, &c).level_at_forearm_angle(0.4);
+    let mut rng = SmallRng::seed_from_u64(7);
+    let (a, w, p): ([f64; JOINT_COUNT], [f64; JOINT_COUNT], [f64; JOINT_COUNT]) = (
+        std::array::from_fn(|_| rng.random_range(0.3..1.0)),
+        std::array::from_fn(|_| rng.random_range(1.0..4.0)),
+        std::array::from_fn(|_| rng.random_range(0.0..6.0)),
+    );
+    let state = |t: f64, order: i32| -> [f64; JOINT_COUNT] {
+        std::array::from_fn(|j| {
+            let phase = w[j] * t + p[j] + f64::from(order) * std::f64::consts::FRAC_PI_2;
+            a[j] * w[j].powi(order) * phase.sin()
+        })
+    };
+    let chain = |t: f64| Chain::<f64>::new(&m, &state(t, 0), &state(t, 1), &state(t, 2));
+    let h = 1e-4;
+    for load in [level, welded] {
+        for k in 0..20 {
+            let t = 0.1 * f64::from(k);
+            let jerk = chain(t).container_jerk(&m, &load, &state(t, 3));
+            let (ap, am) = (
+                chain(t + h).container_acceleration(&load),
+                chain(t - h).container_acceleration(&load),
+            );
+            let (fx, fz) = ((ap.x - am.x) / (2.0 * h), (ap.z - am.z) / (2.0 * h));
+            let scale = 1.0 + jerk.x.abs().max(jerk.z.abs());
+            assert!(
+                (jerk.x - fx).abs() < 1e-5 * scale && (jerk.z - fz).abs() < 1e-5 * scale,
+                "t = {t}: jerk ({}, {}) vs difference ({fx}, {fz}) m/s^3",
+                jerk.x,
+                jerk.z
+            );
+        }
+    }
 }

@@ -301,6 +301,10 @@ class Formulation:
         task = plan["task"]
         if plan.get("strength_model") != "constant":
             raise SystemExit("casadi_lift: the plan must be made with --constant-strength")
+        for weight in ("discomfort_weight", "box_jerk_weight"):
+            if plan.get(weight, 0.0) != 0.0:
+                raise SystemExit(f"casadi_lift: the plan's {weight} is {plan[weight]}: make it with "
+                                 "--discomfort-weight 0 --box-jerk-weight 0 (the paper's objective)")
         self.seg, self.jnt, self.load = read_urdf(f"{model_dir}/liftsim.urdf")
         self.load["centre_from_grip"] = centre_from_grip(task["container"])
         off = max(abs(a - b) for a, b in zip(self.load["centre_from_grip"],

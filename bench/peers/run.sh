@@ -39,7 +39,7 @@ for t in "${TASKS[@]}"; do
   # The same task with constant strength, against CasADi + IPOPT on the same formulation.
   c=$d/constant
   for r in $(seq 1 "$REPEATS"); do
-    "$LIFTSIM" plan "data/tasks/$t.toml" --constant-strength --discomfort-weight 0 -o "$c/run$r" >/dev/null
+    "$LIFTSIM" plan "data/tasks/$t.toml" --constant-strength --discomfort-weight 0 --box-jerk-weight 0 -o "$c/run$r" >/dev/null
   done
   bench/.venv/peers/bin/python -c "import json,sys; json.dump(json.load(open(sys.argv[1]))['task'], open(sys.argv[2],'w'))" \
     "$c/run1/plan.json" "$c/task.json"

@@ -132,6 +132,54 @@ impl<T: Real> Chain<T> {
             self.point_acceleration(5, load.welded_centre_in_forearm_m())
         }
     }
+
+    /// World jerk of a point fixed in segment `i` at `local` [m/s^3], given the joints' jerks
+    /// `qddd` [rad/s^3]. Each link vector `r` of the path from the foot to the point, rotating
+    /// with its segment's angular velocity `w`, acceleration `a` and jerk `j`, contributes
+    /// `(j - w^3) J r - 3 w a r`, `J r` being `r` turned a quarter as in
+    /// [`Chain::point_velocity`].
+    pub fn point_jerk(
+        &self,
+        model: &BodyModel,
+        qddd: &[T; JOINT_COUNT],
+        i: usize,
+        local: Planar,
+    ) -> V2<T> {
+        let mut jerk = V2::zero();
+        let mut angular_jerk = T::constant(0.0);
+        for s in 0..=i {
+            if s > 0 {
+                let j = s - 1;
+                angular_jerk += qddd[j].scale(model.joints[j].id.axis_sign());
+            }
+            // The link in segment s: to the next joint's centre, or to the point itself.
+            let p = if s < i {
+                model.joints[s].origin_in_parent_m
+            } else {
+                local
+            };
+            let r = self.rotate(s, p);
+            let (w, a) = (self.omega[s], self.alpha[s]);
+            let turned = r.crossed_by(angular_jerk - w * w * w);
+            jerk = jerk + turned - r.times((w * a).scale(3.0));
+        }
+        jerk
+    }
+
+    /// World jerk of the container's centre [m/s^3] (see [`Chain::container_acceleration`]).
+    pub fn container_jerk(
+        &self,
+        model: &BodyModel,
+        load: &HeldLoad,
+        qddd: &[T; JOINT_COUNT],
+    ) -> V2<T> {
+        let local = if load.keep_level {
+            load.grip_in_forearm_m
+        } else {
+            load.welded_centre_in_forearm_m()
+        };
+        self.point_jerk(model, qddd, 5, local)
+    }
 }
 
 /// `[foot, child(0, foot), child(1, that), ...]`: a quantity of each segment from its parent's,

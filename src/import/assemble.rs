@@ -15,7 +15,9 @@ use crate::plan::limits::joint_limits;
 use crate::plan::motion::{MotionBasis, MONOMIAL_COUNT};
 use crate::plan::planner::{surfaces, ConstraintReport, Plan};
 use crate::plan::posture::GRIP_TOLERANCE_M;
-use crate::plan::problem::{FrameValues, LiftProblem, ProblemSettings, DEFAULT_DISCOMFORT_WEIGHT};
+use crate::plan::problem::{
+    FrameValues, LiftProblem, ProblemSettings, DEFAULT_BOX_JERK_WEIGHT, DEFAULT_DISCOMFORT_WEIGHT,
+};
 use crate::task::{Posture, Station, Task};
 
 /// A scaled constraint row counts as broken when it passes its bound by more than this [-]:
@@ -213,6 +215,7 @@ pub fn imported_plan(
         start_coefficients: [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
         posture_notes: Vec::new(),
         discomfort_weight: DEFAULT_DISCOMFORT_WEIGHT,
+        box_jerk_weight: DEFAULT_BOX_JERK_WEIGHT,
         diagnosis: None,
     };
     plan.diagnosis = diagnosis(&plan);

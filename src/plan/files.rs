@@ -54,6 +54,7 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
         "start_coefficients": plan.start_coefficients,
         "posture_notes": plan.posture_notes,
         "discomfort_weight": plan.discomfort_weight,
+        "box_jerk_weight": plan.box_jerk_weight,
         "diagnosis": plan.diagnosis.as_ref().map(|d| d.to_json()),
         "frames": frames,
         "constraints": constraints,

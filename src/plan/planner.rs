@@ -140,7 +140,7 @@ pub struct Plan {
     /// For a failed plan: what failed (the binding constraint, for `infeasible`).
     pub status_detail: Option<String>,
     /// Objective: integral of the summed squared utilisation ratios plus the weighted
-    /// discomfort rate [s].
+    /// discomfort rate and the weighted squared box jerk [s].
     pub objective: f64,
     /// The objective's share of each joint [s].
     pub objective_per_joint: [f64; JOINT_COUNT],
@@ -165,6 +165,9 @@ pub struct Plan {
     pub posture_notes: Vec<String>,
     /// Weight of the discomfort rate in the objective [-] (0: the paper's objective alone).
     pub discomfort_weight: f64,
+    /// Weight of the box's squared jerk in the objective [-] (0: the paper's objective alone;
+    /// see [`crate::plan::problem::ProblemSettings::box_jerk_weight`]).
+    pub box_jerk_weight: f64,
     /// Why the lift did not plan, for a plan that did not solve (see
     /// [`crate::plan::diagnosis`]); `None` for a solved plan.
     pub diagnosis: Option<Diagnosis>,
@@ -247,6 +250,7 @@ fn failed_plan(task: Task, options: &PlanOptions, diagnosis: Diagnosis, started:
         start_coefficients: [[f64::NAN; MONOMIAL_COUNT]; JOINT_COUNT],
         posture_notes: Vec::new(),
         discomfort_weight: options.problem.discomfort_weight,
+        box_jerk_weight: options.problem.box_jerk_weight,
         diagnosis: Some(diagnosis),
     }
 }
@@ -592,6 +596,13 @@ fn plan_with_preference(
                         ..options.problem.clone()
                     },
                 ),
+                Phase::WithoutBoxJerk => problem_with(
+                    frames,
+                    ProblemSettings {
+                        phase,
+                        ..options.problem.clone()
+                    },
+                ),
                 Phase::Full => problem_with(frames, options.problem.clone()),
             };
             let mut guess = || Ok(next_guess()?.map(|(x, _)| x));
@@ -599,7 +610,17 @@ fn plan_with_preference(
                 solve_coarse_to_fine(&problem, &variant, &mut guess, &options.sqp)?
             } else {
                 let kinematic = variant(task.frames, Phase::Kinematic);
-                solve_two_phase(&problem, &kinematic, &mut guess, &options.sqp)?
+                let effort = options
+                    .problem
+                    .has_box_jerk()
+                    .then(|| variant(task.frames, Phase::WithoutBoxJerk));
+                solve_two_phase(
+                    &problem,
+                    &kinematic,
+                    effort.as_ref(),
+                    &mut guess,
+                    &options.sqp,
+                )?
             };
             (r, Some(x0), Some(total))
         }
@@ -647,6 +668,7 @@ fn plan_with_preference(
         },
         posture_notes,
         discomfort_weight: options.problem.discomfort_weight,
+        box_jerk_weight: options.problem.box_jerk_weight,
         diagnosis: None,
     };
     if !plan.is_solved() {

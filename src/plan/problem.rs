@@ -32,6 +32,10 @@ pub const MAX_PARAMS: usize = JOINT_COUNT * MAX_PARAMS_PER_JOINT;
 /// either side of it, and MuJoCo's joint limit engages at the range itself, adding a torque the
 /// plan does not have (`check`'s `dynamics.mj_inverse` then fails).
 pub const RANGE_INSIDE_RAD: f64 = 1e-6;
+
+/// Residuals per frame whose squares sum to its objective rate: the joints' utilisation
+/// ratios, their discomforts and the box's jerk (x and z).
+const RESIDUALS_PER_FRAME: usize = 2 * JOINT_COUNT + 2;
 /// The number type of the planner's evaluations: values with derivatives by every parameter.
 pub type D = Dual<MAX_PARAMS>;
 
@@ -78,6 +82,9 @@ pub struct ProblemSettings {
     /// each angle's displacement from upright standing over its range of motion, squared
     /// (as [`crate::plan::posture::discomfort`]); 0 is the paper's objective alone.
     pub discomfort_weight: f64,
+    /// Weight of the box's squared jerk in the objective [-]: per frame, the container
+    /// centre's jerk over [`BOX_JERK_SCALE_M_S3`], squared; 0 is the paper's objective alone.
+    pub box_jerk_weight: f64,
 }
 
 /// The planner solves in two phases from each starting guess.
@@ -90,6 +97,17 @@ pub enum Phase {
     /// The whole problem: the utilisation objective and every constraint.
     #[default]
     Full,
+    /// Every constraint, and the objective without the box's jerk: the paper's effort and the
+    /// discomfort. A stepping stone to [`Phase::Full`] from where the jerk's pull toward a
+    /// smooth box path leads the full solve to a locally infeasible point.
+    WithoutBoxJerk,
+}
+
+impl ProblemSettings {
+    /// Whether the objective holds the box's jerk (a positive [`Self::box_jerk_weight`]).
+    pub fn has_box_jerk(&self) -> bool {
+        self.box_jerk_weight > 0.0
+    }
 }
 
 impl Default for ProblemSettings {
@@ -102,6 +120,7 @@ impl Default for ProblemSettings {
             gate_width_m: 0.005,
             phase: Phase::Full,
             discomfort_weight: DEFAULT_DISCOMFORT_WEIGHT,
+            box_jerk_weight: DEFAULT_BOX_JERK_WEIGHT,
         }
     }
 }
@@ -113,6 +132,18 @@ impl Default for ProblemSettings {
 /// the weight that fits the calibration lifts of `data/measured/` best (VALIDATION.md); it adds
 /// a few per cent to a lift's objective.
 pub const DEFAULT_DISCOMFORT_WEIGHT: f64 = 0.1;
+
+/// The default weight of the box's squared jerk in the lift's objective [-]
+/// ([`ProblemSettings::box_jerk_weight`]). People move a load their hands carry along a
+/// smooth path, its jerk small (Flash & Hogan 1985, J. Neurosci. 5:1688): they carry the box
+/// toward the table while they rise, where effort alone pulls it against the trunk and reaches
+/// out only at the end. 0.05 fits the calibration lifts of `data/measured/` (VALIDATION.md;
+/// 0.02 to 0.1 all meet its targets).
+pub const DEFAULT_BOX_JERK_WEIGHT: f64 = 0.05;
+
+/// The jerk that one unit of [`ProblemSettings::box_jerk_weight`] weighs as much as a joint at
+/// its full strength [m/s^3]: g per second.
+pub const BOX_JERK_SCALE_M_S3: f64 = GRAVITY_M_S2;
 
 /// What a constraint row bounds, for reports: its family name, unit and limit.
 #[derive(Debug, Clone, PartialEq)]
@@ -394,6 +425,11 @@ impl<'a> LiftProblem<'a> {
         &self.rows
     }
 
+    /// The problem's settings.
+    pub fn settings(&self) -> &ProblemSettings {
+        &self.settings
+    }
+
     /// The frame times [s].
     pub fn times(&self) -> &[f64] {
         &self.times
@@ -580,7 +616,8 @@ impl<'a> LiftProblem<'a> {
             info,
         };
         let mut objective = T::constant(0.0);
-        let mut residual_jacobian = Vec::with_capacity(self.times.len() * 2 * JOINT_COUNT * width);
+        let mut residual_jacobian =
+            Vec::with_capacity(self.times.len() * RESIDUALS_PER_FRAME * width);
         for k in 0..self.times.len() {
             let state = self.seeded::<T>(x, k);
             self.accumulate_frame(&mut sink, k, state, &mut objective, &mut residual_jacobian);
@@ -645,16 +682,17 @@ impl<'a> LiftProblem<'a> {
 
     /// Pushes frame `k`'s constraint rows into `sink` and returns the residuals whose squares
     /// sum to its objective rate: each joint's utilisation ratio tau_j / S_j (or, in the
-    /// kinematic phase, its acceleration over the bound).
+    /// kinematic phase, its acceleration over the bound), each joint's weighted discomfort and
+    /// the box's weighted jerk.
     fn frame_terms<T: Real>(
         &self,
         sink: &mut Sink,
         k: usize,
         t: f64,
         state: [[T; JOINT_COUNT]; 4],
-    ) -> [T; 2 * JOINT_COUNT] {
+    ) -> [T; RESIDUALS_PER_FRAME] {
         let [q, qd, qdd, qddd] = state;
-        let mut residuals = [T::constant(0.0); 2 * JOINT_COUNT];
+        let mut residuals = [T::constant(0.0); RESIDUALS_PER_FRAME];
         let st = &self.settings;
         let foot = &self.model.foot;
         let (hw, hh) = (0.5 * self.container.width_m, 0.5 * self.container.height_m);
@@ -699,6 +737,12 @@ impl<'a> LiftProblem<'a> {
                 residuals[j] = qdd[j].scale(1.0 / self.limits[j].acceleration_rad_s2);
             }
         } else {
+            if st.box_jerk_weight > 0.0 && st.phase == Phase::Full {
+                let jerk = chain.container_jerk(self.model, &self.load, &qddd);
+                let k = st.box_jerk_weight.sqrt() / BOX_JERK_SCALE_M_S3;
+                residuals[2 * JOINT_COUNT] = jerk.x.scale(k);
+                residuals[2 * JOINT_COUNT + 1] = jerk.z.scale(k);
+            }
             for j in 0..JOINT_COUNT {
                 let name = JointId::ALL[j].name();
                 let s = self.strength_of(j, q[j], qd[j], dynm.tau[j]);

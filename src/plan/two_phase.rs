@@ -25,11 +25,14 @@ pub fn better(a: &SqpResult, b: &SqpResult) -> bool {
 
 /// Solves `full` from each guess that `next_guess` makes, in turn, through `kinematic` first,
 /// until one solves; guesses are made only as they are needed (each costs posture
-/// predictions). Returns the best outcome, the guess it started from and the total number of
-/// SQP iterations spent. `next_guess` must make at least one guess.
+/// predictions). Where `full` does not solve from the kinematic path and `effort` (the same
+/// lift without the box's jerk in the objective) is given, `effort` is solved from that path
+/// and `full` again from its optimum. Returns the best outcome, the guess it started from and
+/// the total number of SQP iterations spent. `next_guess` must make at least one guess.
 pub fn solve_two_phase(
     full: &LiftProblem,
     kinematic: &LiftProblem,
+    effort: Option<&LiftProblem>,
     next_guess: &mut dyn FnMut() -> Result<Option<Vec<f64>>>,
     settings: &SqpSettings,
 ) -> Result<(SqpResult, Vec<f64>, usize)> {
@@ -45,8 +48,23 @@ pub fn solve_two_phase(
         } else {
             x0.clone()
         };
-        let r = solve_sqp(full, &start, settings)?;
+        let mut r = solve_sqp(full, &start, settings)?;
         iterations += r.iterations;
+        if let (false, Some(effort)) = (r.status == SqpStatus::Solved, effort) {
+            // The box's jerk pulls toward paths that carry the box out early; from a path
+            // whose balance or clearance that pull breaks, the full solve can end at a local
+            // infeasibility. The paper's objective keeps to the feasible side, and the jerk
+            // is added from its optimum.
+            let stone = solve_sqp(effort, &start, settings)?;
+            iterations += stone.iterations;
+            if stone.status == SqpStatus::Solved {
+                let again = solve_sqp(full, &stone.x, settings)?;
+                iterations += again.iterations;
+                if better(&again, &r) {
+                    r = again;
+                }
+            }
+        }
         let solved = r.status == SqpStatus::Solved;
         if best.as_ref().is_none_or(|(b, _)| better(&r, b)) {
             best = Some((r, x0));
@@ -113,10 +131,15 @@ pub fn solve_coarse_to_fine<'a>(
     settings: &SqpSettings,
 ) -> Result<(SqpResult, Vec<f64>, usize)> {
     let ladder = frame_ladder(full.times().len());
+    let effort = full
+        .settings()
+        .has_box_jerk()
+        .then(|| variant(ladder[0], Phase::WithoutBoxJerk));
     if ladder.len() == 1 {
         return solve_two_phase(
             full,
             &variant(ladder[0], Phase::Kinematic),
+            effort.as_ref(),
             next_guess,
             settings,
         );
@@ -124,6 +147,7 @@ pub fn solve_coarse_to_fine<'a>(
     let (mut r, x0, mut iterations) = solve_two_phase(
         &variant(ladder[0], Phase::Full),
         &variant(ladder[0], Phase::Kinematic),
+        effort.as_ref(),
         next_guess,
         settings,
     )?;
