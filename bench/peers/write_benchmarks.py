@@ -80,7 +80,9 @@ def speed_table(out, tasks):
     before = json.load(open(path))
     print("\n## Speed: before and after\n")
     print(f"Before: {before['source']}. After: this run's medians (the table above).")
-    print("Same objective: relative difference of the objectives at most 1e-6.\n")
+    print("Same objective: relative difference of the objectives at most 1e-6; not comparable where the")
+    print("run's objective holds the box's jerk (`box_jerk_weight` in plan.json), which the before")
+    print("measurement's did not: the objective changed, not only the speed.\n")
     print("| task | before [s] | after [s] | speedup | objective before [s] | objective after [s] | same objective |")
     print("|---|---|---|---|---|---|---|")
     for t in tasks:
@@ -90,9 +92,13 @@ def speed_table(out, tasks):
             continue
         med = statistics.median(r["solve_time_s"] for r in runs)
         obj = runs[0]["objective"]
-        same = abs(obj - b["objective"]) <= 1e-6 * abs(b["objective"])
+        if runs[0].get("box_jerk_weight", 0.0) != before.get("box_jerk_weight", 0.0):
+            # The objective itself changed since the before measurement: not comparable.
+            same = f"not comparable (box_jerk_weight {runs[0]['box_jerk_weight']})"
+        else:
+            same = "yes" if abs(obj - b["objective"]) <= 1e-6 * abs(b["objective"]) else "no"
         print(f"| {t} | {b['median_solve_time_s']:.3f} | {med:.3f} | {b['median_solve_time_s'] / med:.1f}x "
-              f"| {b['objective']:.7f} | {obj:.7f} | {'yes' if same else 'no'} |")
+              f"| {b['objective']:.7f} | {obj:.7f} | {same} |")
     for line in before.get("notes", []):
         print(f"\n{line}")
 

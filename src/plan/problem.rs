@@ -137,8 +137,8 @@ pub const DEFAULT_DISCOMFORT_WEIGHT: f64 = 0.1;
 /// ([`ProblemSettings::box_jerk_weight`]). People move a load their hands carry along a
 /// smooth path, its jerk small (Flash & Hogan 1985, J. Neurosci. 5:1688): they carry the box
 /// toward the table while they rise, where effort alone pulls it against the trunk and reaches
-/// out only at the end. 0.05 fits the calibration lifts of `data/measured/` (VALIDATION.md;
-/// 0.02 to 0.1 all meet its targets).
+/// out only at the end. 0.05 fits the calibration lifts of `data/measured/` (VALIDATION.md:
+/// 0.03 and 0.05 meet every target there; 0.02 and 0.1 miss the elbow's by 2 %).
 pub const DEFAULT_BOX_JERK_WEIGHT: f64 = 0.05;
 
 /// The jerk that one unit of [`ProblemSettings::box_jerk_weight`] weighs as much as a joint at
