@@ -25,9 +25,9 @@ pub fn better(a: &SqpResult, b: &SqpResult) -> bool {
 
 /// Solves `full` from each guess that `next_guess` makes, in turn, through `kinematic` first,
 /// until one solves; guesses are made only as they are needed (each costs posture
-/// predictions). Where `effort` (the same lift without the box's jerk in the objective) is
-/// given, it is solved from the kinematic path first, and `full` from its optimum (or from the
-/// path, where `effort` does not solve). Returns the best outcome, the guess it started from and
+/// predictions). Where `full` does not solve from the kinematic path and `effort` (the same
+/// lift without the box's jerk in the objective) is given, `effort` is solved from that path
+/// and `full` again from its optimum. Returns the best outcome, the guess it started from and
 /// the total number of SQP iterations spent. `next_guess` must make at least one guess.
 pub fn solve_two_phase(
     full: &LiftProblem,
@@ -48,26 +48,23 @@ pub fn solve_two_phase(
         } else {
             x0.clone()
         };
-        let r = match effort {
-            Some(effort) => {
-                // The objective without the jerk first, then the jerk from its optimum: the jerk
-                // pulls toward paths that carry the box out early, and from a path whose
-                // balance or clearance that pull breaks, the full solve can end at a local
-                // infeasibility (the default task's upright postures did). Where the lift
-                // without the jerk finds no feasible motion from this path, the full solve from
-                // the path itself still may: its smoother paths find their way more often.
-                let stone = solve_sqp(effort, &start, settings)?;
-                iterations += stone.iterations;
-                let from = if stone.status == SqpStatus::Solved {
-                    &stone.x
-                } else {
-                    &start
-                };
-                solve_sqp(full, from, settings)?
-            }
-            None => solve_sqp(full, &start, settings)?,
-        };
+        let mut r = solve_sqp(full, &start, settings)?;
         iterations += r.iterations;
+        if let (false, Some(effort)) = (r.status == SqpStatus::Solved, effort) {
+            // The box's jerk pulls toward paths that carry the box out early; from a path
+            // whose balance or clearance that pull breaks, the full solve can end at a local
+            // infeasibility (the default task's upright postures did). The lift without the
+            // jerk keeps to the feasible side, and the jerk is added from its optimum.
+            let stone = solve_sqp(effort, &start, settings)?;
+            iterations += stone.iterations;
+            if stone.status == SqpStatus::Solved {
+                let again = solve_sqp(full, &stone.x, settings)?;
+                iterations += again.iterations;
+                if better(&again, &r) {
+                    r = again;
+                }
+            }
+        }
         let solved = r.status == SqpStatus::Solved;
         if best.as_ref().is_none_or(|(b, _)| better(&r, b)) {
             best = Some((r, x0));
