@@ -284,24 +284,10 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
                 ..PlanOptions::default()
             };
             if let Some(w) = discomfort_weight {
-                if !(w.is_finite() && w >= 0.0) {
-                    return Err(liftsim::error::Error::out_of_range(
-                        "--discomfort-weight",
-                        format!("{w}"),
-                        "give a weight of 0 or more (0 is the paper's objective alone)",
-                    ));
-                }
-                options.problem.discomfort_weight = w;
+                options.problem.discomfort_weight = objective_weight("--discomfort-weight", w)?;
             }
             if let Some(w) = box_jerk_weight {
-                if !(w.is_finite() && w >= 0.0) {
-                    return Err(liftsim::error::Error::out_of_range(
-                        "--box-jerk-weight",
-                        format!("{w}"),
-                        "give a weight of 0 or more (0 is the paper's objective alone)",
-                    ));
-                }
-                options.problem.box_jerk_weight = w;
+                options.problem.box_jerk_weight = objective_weight("--box-jerk-weight", w)?;
             }
             let task_path = task;
             let task = Task::from_file(&task_path)?;
@@ -416,6 +402,19 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
 enum Outcome {
     Done,
     Failed,
+}
+
+/// A weight of an objective term given on the command line: finite and not negative.
+fn objective_weight(flag: &str, w: f64) -> liftsim::error::Result<f64> {
+    if w.is_finite() && w >= 0.0 {
+        Ok(w)
+    } else {
+        Err(liftsim::error::Error::out_of_range(
+            flag,
+            format!("{w}"),
+            "give a weight of 0 or more (0 is the paper's objective alone)",
+        ))
+    }
 }
 
 fn main() -> ExitCode {
