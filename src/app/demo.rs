@@ -82,7 +82,7 @@ pub fn run_demo(out_dir: &Path) -> Result<String> {
 /// worst value against its limit (angles in degrees, labelled).
 pub fn plan_summary(plan: &Plan) -> String {
     let mut out = format!(
-        "Plan ({}): status {}{}; objective {:.4} s (integral of sum (tau/S)^2); {} iterations; {:.2} s\n",
+        "Plan ({}): status {}{}; objective {:.4} s (integral of sum (tau/S)^2, discomfort and box jerk); {} iterations; {:.2} s\n",
         plan.solver,
         plan.status,
         plan.status_detail.as_deref().map(|d| format!(" ({d})")).unwrap_or_default(),
@@ -95,7 +95,10 @@ pub fn plan_summary(plan: &Plan) -> String {
         .iter()
         .map(|j| format!("{} {:.4}", j.name(), plan.objective_per_joint[j.index()]))
         .collect();
-    out.push_str(&format!("  objective per joint [s]: {}\n", per.join(", ")));
+    out.push_str(&format!(
+        "  objective per joint [s] (sum (tau/S)^2 alone): {}\n",
+        per.join(", ")
+    ));
     if let Some(p) = &plan.task.posture {
         for (label, map) in [("start", &p.initial_deg), ("end", &p.final_deg)] {
             if let Some(m) = map {
