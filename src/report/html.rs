@@ -201,7 +201,7 @@ fn plan_section(d: &ReportData) -> String {
     let mut h = String::from(r#"<section id="plan"><h2>Plan</h2>"#);
     let _ = write!(
         h,
-        r#"<p>Solver <b>{}</b>, status <b class="{}">{}</b>{}; objective {} s (integral of the summed squared utilisation ratios); {} iterations; {} s to solve.</p>"#,
+        r#"<p>Solver <b>{}</b>, status <b class="{}">{}</b>{}; objective {} s (integral of the summed squared utilisation ratios, with the discomfort and box-jerk terms); {} iterations; {} s to solve.</p>"#,
         esc(if m.solver.is_empty() { "?" } else { &m.solver }),
         // An imported motion is neither solved nor failed: its limits are in the table below.
         match m.status.as_str() {
@@ -252,7 +252,7 @@ fn plan_section(d: &ReportData) -> String {
             .iter()
             .map(|j| format!("{} {}", j.name(), fmt(m.objective_per_joint[j.index()])))
             .collect();
-        let _ = write!(h, "<p>Objective per joint [s]: {}.</p>", v.join(", "));
+        let _ = write!(h, "<p>Objective per joint [s] (the utilisation ratios alone): {}.</p>", v.join(", "));
     }
     if !m.constraints.is_empty() {
         h.push_str(
