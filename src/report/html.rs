@@ -252,7 +252,11 @@ fn plan_section(d: &ReportData) -> String {
             .iter()
             .map(|j| format!("{} {}", j.name(), fmt(m.objective_per_joint[j.index()])))
             .collect();
-        let _ = write!(h, "<p>Objective per joint [s] (the utilisation ratios alone): {}.</p>", v.join(", "));
+        let _ = write!(
+            h,
+            "<p>Objective per joint [s] (the utilisation ratios alone): {}.</p>",
+            v.join(", ")
+        );
     }
     if !m.constraints.is_empty() {
         h.push_str(
