@@ -588,22 +588,14 @@ fn plan_with_preference(
         None => {
             // Geometry first, then the whole problem, from each guess in turn (coarse to fine
             // for a task with many frames).
-            let variant = |frames: usize, phase: Phase| match phase {
-                Phase::Kinematic => problem_with(
+            let variant = |frames: usize, phase: Phase| {
+                problem_with(
                     frames,
                     ProblemSettings {
                         phase,
                         ..options.problem.clone()
                     },
-                ),
-                Phase::WithoutBoxJerk => problem_with(
-                    frames,
-                    ProblemSettings {
-                        phase,
-                        ..options.problem.clone()
-                    },
-                ),
-                Phase::Full => problem_with(frames, options.problem.clone()),
+                )
             };
             let mut guess = || Ok(next_guess()?.map(|(x, _)| x));
             let (r, x0, total) = if coarse_to_fine {
