@@ -126,11 +126,7 @@ impl<T: Real> Chain<T> {
     /// World acceleration of the container's centre [m/s^2]: a level box translates with the
     /// grip; a welded one moves as a point of the forearm.
     pub fn container_acceleration(&self, load: &HeldLoad) -> V2<T> {
-        if load.keep_level {
-            self.point_acceleration(5, load.grip_in_forearm_m)
-        } else {
-            self.point_acceleration(5, load.welded_centre_in_forearm_m())
-        }
+        self.point_acceleration(5, moving_point_in_forearm(load))
     }
 
     /// World jerk of a point fixed in segment `i` at `local` [m/s^3], given the joints' jerks
@@ -173,12 +169,17 @@ impl<T: Real> Chain<T> {
         load: &HeldLoad,
         qddd: &[T; JOINT_COUNT],
     ) -> V2<T> {
-        let local = if load.keep_level {
-            load.grip_in_forearm_m
-        } else {
-            load.welded_centre_in_forearm_m()
-        };
-        self.point_jerk(model, qddd, 5, local)
+        self.point_jerk(model, qddd, 5, moving_point_in_forearm(load))
+    }
+}
+
+/// The forearm point whose motion the container's centre shares: the grip for a level box
+/// (it translates with the grip), the welded centre otherwise.
+fn moving_point_in_forearm(load: &HeldLoad) -> Planar {
+    if load.keep_level {
+        load.grip_in_forearm_m
+    } else {
+        load.welded_centre_in_forearm_m()
     }
 }
 

@@ -22,7 +22,7 @@ use crate::plan::problem::{
     FrameValues, LiftProblem, Phase, ProblemSettings, StrengthFunction, Surface,
 };
 use crate::plan::sqp::{SqpSettings, SqpStatus};
-use crate::plan::two_phase::{solve_coarse_to_fine, solve_two_phase, COARSE_FRAMES};
+use crate::plan::two_phase::{solve_coarse_to_fine, solve_two_phase, without_jerk, COARSE_FRAMES};
 use crate::task::{Station, Task};
 
 impl StrengthFunction for StrengthModel {
@@ -602,14 +602,11 @@ fn plan_with_preference(
                 solve_coarse_to_fine(&problem, &variant, &mut guess, &options.sqp)?
             } else {
                 let kinematic = variant(task.frames, Phase::Kinematic);
-                let effort = options
-                    .problem
-                    .has_box_jerk()
-                    .then(|| variant(task.frames, Phase::WithoutBoxJerk));
+                let stone = without_jerk(&options.problem, task.frames, &variant);
                 solve_two_phase(
                     &problem,
                     &kinematic,
-                    effort.as_ref(),
+                    stone.as_ref(),
                     &mut guess,
                     &options.sqp,
                 )?

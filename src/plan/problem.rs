@@ -737,7 +737,7 @@ impl<'a> LiftProblem<'a> {
                 residuals[j] = qdd[j].scale(1.0 / self.limits[j].acceleration_rad_s2);
             }
         } else {
-            if st.box_jerk_weight > 0.0 && st.phase == Phase::Full {
+            if st.has_box_jerk() && st.phase == Phase::Full {
                 let jerk = chain.container_jerk(self.model, &self.load, &qddd);
                 let k = st.box_jerk_weight.sqrt() / BOX_JERK_SCALE_M_S3;
                 residuals[2 * JOINT_COUNT] = jerk.x.scale(k);

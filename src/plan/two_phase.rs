@@ -10,7 +10,7 @@
 //! iterations are made where they are cheap, and the task's own frames see only the last few.
 
 use crate::error::Result;
-use crate::plan::problem::{LiftProblem, Phase};
+use crate::plan::problem::{LiftProblem, Phase, ProblemSettings};
 use crate::plan::sqp::{solve_sqp, NonlinearProgram, SqpResult, SqpSettings, SqpStatus};
 
 /// Whether `a` is a better outcome than `b`.
@@ -25,14 +25,14 @@ pub fn better(a: &SqpResult, b: &SqpResult) -> bool {
 
 /// Solves `full` from each guess that `next_guess` makes, in turn, through `kinematic` first,
 /// until one solves; guesses are made only as they are needed (each costs posture
-/// predictions). Where `full` does not solve from the kinematic path and `effort` (the same
-/// lift without the box's jerk in the objective) is given, `effort` is solved from that path
-/// and `full` again from its optimum. Returns the best outcome, the guess it started from and
+/// predictions). Where `full` does not solve from the kinematic path and `without_jerk` (the
+/// same lift without the box's jerk in the objective, [`without_jerk`]) is given, that is solved
+/// from the path and `full` again from its optimum. Returns the best outcome, the guess it started from and
 /// the total number of SQP iterations spent. `next_guess` must make at least one guess.
 pub fn solve_two_phase(
     full: &LiftProblem,
     kinematic: &LiftProblem,
-    effort: Option<&LiftProblem>,
+    without_jerk: Option<&LiftProblem>,
     next_guess: &mut dyn FnMut() -> Result<Option<Vec<f64>>>,
     settings: &SqpSettings,
 ) -> Result<(SqpResult, Vec<f64>, usize)> {
@@ -50,12 +50,12 @@ pub fn solve_two_phase(
         };
         let mut r = solve_sqp(full, &start, settings)?;
         iterations += r.iterations;
-        if let (false, Some(effort)) = (r.status == SqpStatus::Solved, effort) {
+        if let (false, Some(stepping_stone)) = (r.status == SqpStatus::Solved, without_jerk) {
             // The box's jerk pulls toward paths that carry the box out early; from a path
             // whose balance or clearance that pull breaks, the full solve can end at a local
             // infeasibility (the default task's upright postures did). The lift without the
             // jerk keeps to the feasible side, and the jerk is added from its optimum.
-            let stone = solve_sqp(effort, &start, settings)?;
+            let stone = solve_sqp(stepping_stone, &start, settings)?;
             iterations += stone.iterations;
             if stone.status == SqpStatus::Solved {
                 let again = solve_sqp(full, &stone.x, settings)?;
@@ -75,6 +75,19 @@ pub fn solve_two_phase(
     }
     let (r, x0) = best.expect("at least one starting guess");
     Ok((r, x0, iterations))
+}
+
+/// The lift of `settings` without the box's jerk in its objective, at `frames`, made by
+/// `variant` (as [`solve_coarse_to_fine`]'s): the stepping stone of [`solve_two_phase`].
+/// `None` when the objective holds no jerk.
+pub fn without_jerk<'a>(
+    settings: &ProblemSettings,
+    frames: usize,
+    variant: &dyn Fn(usize, Phase) -> LiftProblem<'a>,
+) -> Option<LiftProblem<'a>> {
+    settings
+        .has_box_jerk()
+        .then(|| variant(frames, Phase::WithoutBoxJerk))
 }
 
 /// Frame count [-] of the coarse plan a finer task starts from: the shipped tasks' count, at
@@ -131,15 +144,12 @@ pub fn solve_coarse_to_fine<'a>(
     settings: &SqpSettings,
 ) -> Result<(SqpResult, Vec<f64>, usize)> {
     let ladder = frame_ladder(full.times().len());
-    let effort = full
-        .settings()
-        .has_box_jerk()
-        .then(|| variant(ladder[0], Phase::WithoutBoxJerk));
+    let without_jerk = without_jerk(full.settings(), ladder[0], variant);
     if ladder.len() == 1 {
         return solve_two_phase(
             full,
             &variant(ladder[0], Phase::Kinematic),
-            effort.as_ref(),
+            without_jerk.as_ref(),
             next_guess,
             settings,
         );
@@ -147,7 +157,7 @@ pub fn solve_coarse_to_fine<'a>(
     let (mut r, x0, mut iterations) = solve_two_phase(
         &variant(ladder[0], Phase::Full),
         &variant(ladder[0], Phase::Kinematic),
-        effort.as_ref(),
+        without_jerk.as_ref(),
         next_guess,
         settings,
     )?;
