@@ -32,6 +32,17 @@ pub struct SqpSettings {
     /// Print one line per iteration and one per solve to standard error (default false; true
     /// when the environment variable `LIFTSIM_SQP_VERBOSE` is set, for diagnosing a solve).
     pub verbose: bool,
+    /// Iterations [-] over which an infeasible solve at the largest merit penalty must reduce
+    /// its summed violation by [`SqpSettings::stall_progress`], or end as infeasible (default
+    /// 8). At that penalty every step minimises the violation first, so a run of iterations
+    /// that cannot reduce it has reached a (local) minimum of the violation: the rest of such
+    /// a solve would crawl along it to the same verdict. 0 turns the test off.
+    pub stall_iterations: usize,
+    /// Least relative reduction [-] of the summed violation over [`SqpSettings::stall_iterations`]
+    /// iterations at the largest penalty (default 0.003; from 0 up to 1). The defaults were
+    /// set on the 1,000-task study (`data/sweeps/population_1000.toml`): at 0.01 two lifts
+    /// that plan were refused, at 0.003 none, and a fifth of the planning time was saved.
+    pub stall_progress: f64,
     /// Method of the QP subproblems (default [`QpMethod::Dense`]; `LIFTSIM_QP=clarabel` in the
     /// environment selects Clarabel, to compare the two on any task).
     pub qp_method: QpMethod,
@@ -49,6 +60,8 @@ impl Default for SqpSettings {
             armijo: 1e-4,
             min_line_step: 1e-10,
             active_threshold: 0.25,
+            stall_iterations: 8,
+            stall_progress: 0.003,
             verbose: std::env::var_os("LIFTSIM_SQP_VERBOSE").is_some(),
             qp_method: match std::env::var("LIFTSIM_QP").as_deref() {
                 Ok("clarabel") => QpMethod::Clarabel,
@@ -85,6 +98,13 @@ impl SqpSettings {
                 "sqp.max_iterations",
                 "0",
                 "at least one iteration is needed",
+            ));
+        }
+        if !(0.0..1.0).contains(&self.stall_progress) {
+            return Err(Error::out_of_range(
+                "sqp.stall_progress",
+                self.stall_progress.to_string(),
+                "use a share from 0 up to (not including) 1",
             ));
         }
         if self.armijo >= 0.5 {

@@ -313,6 +313,8 @@ pub fn solve_sqp(
     let mut qp_tolerance = QP_TOLERANCE_FAR;
     // The last QP's active set, in the problem's constraint indices.
     let mut last_active = ActiveSet::default();
+    // The least summed violation reached by each iteration, for the stall test.
+    let mut least_violation: Vec<f64> = Vec::new();
     for it in 1..=settings.max_iterations {
         // The QP sees only the constraints near their bounds: within the threshold, and near
         // enough that a step of the plausible reach could meet them by the linearisation.
@@ -439,6 +441,30 @@ pub fn solve_sqp(
             };
             return Ok(done(status, x, &ev, lambda, it - 1, evaluations));
         }
+        // The window counts only iterations at the largest penalty.
+        if mu < settings.elastic_penalty {
+            least_violation.clear();
+        }
+        let summed = violation(&ev.constraints);
+        let least = least_violation
+            .last()
+            .map_or(summed, |l: &f64| l.min(summed));
+        least_violation.push(least);
+        let k = settings.stall_iterations;
+        if !feasible
+            && k > 0
+            && least_violation.len() > k
+            && least
+                > (1.0 - settings.stall_progress) * least_violation[least_violation.len() - 1 - k]
+        {
+            // At the largest penalty for `k` iterations without reducing the violation: a
+            // (local) minimum of the violation, as a step too short to move would show later.
+            let status = SqpStatus::Infeasible {
+                constraint: problem.constraint_name(worst_i),
+                violation: worst,
+            };
+            return Ok(done(status, x, &ev, lambda, it - 1, evaluations));
+        }
         // The merit penalty must exceed the multipliers for the step to be a descent
         // direction. While the linearised constraints are consistent (no elastic slack), let it
         // also fall back toward them: a penalty left high from early, inconsistent iterations
@@ -499,7 +525,9 @@ pub fn solve_sqp(
             }
         };
         if settings.verbose {
-            eprintln!("   alpha {alpha} soc {tried_correction} descent {descent:.3e}");
+            eprintln!(
+                "   alpha {alpha} soc {tried_correction} descent {descent:.3e} summed violation {summed:.4e}"
+            );
         }
         let Some(x_new) = trial else {
             if !fresh_hessian {

@@ -154,6 +154,42 @@ fn an_impossible_constraint_ends_infeasible_and_names_it() {
 }
 
 #[test]
+fn a_violation_that_stops_falling_ends_infeasible_without_waiting_for_the_limit() {
+    // x1^2 + 1 <= 0 cannot hold, and its violation is least at x1 = 0; the objective -x0
+    // keeps every step at the trust region's length, so only the stall test can end it (near
+    // the least violation, within the test's share).
+    let p = Closure {
+        n: 2,
+        m: 1,
+        f: |x: &[f64]| {
+            (
+                -x[0],
+                vec![-1.0, 0.0],
+                vec![x[1] * x[1] + 1.0],
+                vec![vec![0.0, 2.0 * x[1]]],
+            )
+        },
+    };
+    let settings = SqpSettings {
+        max_iterations: 200,
+        ..SqpSettings::default()
+    };
+    let r = solve_sqp(&p, &[0.0, 2.0], &settings).unwrap();
+    assert!(
+        matches!(&r.status, SqpStatus::Infeasible { constraint, violation }
+            if constraint == "c0" && (violation - 1.0).abs() < 0.01),
+        "{r:?}"
+    );
+    assert!(r.iterations <= 30, "{} iterations", r.iterations);
+    let without = SqpSettings {
+        stall_iterations: 0,
+        ..settings
+    };
+    let r = solve_sqp(&p, &[0.0, 2.0], &without).unwrap();
+    assert_eq!(r.status, SqpStatus::MaxIterations, "{r:?}");
+}
+
+#[test]
 fn the_iteration_limit_is_a_status_not_a_crash() {
     let p = Closure {
         n: 2,
