@@ -326,6 +326,9 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             for note in &plan.posture_notes {
                 emit(&format!("note: {note}\n"));
             }
+            if let Some(words) = liftsim::plan::between_frames::plan_words(&plan) {
+                emit(&format!("note: {words}\n"));
+            }
             if let Some(d) = &plan.diagnosis {
                 emit(&diagnosis_lines(d));
             }

@@ -96,3 +96,64 @@ fn the_default_lift_at_250_frames_solves_and_costs_no_more_than_at_60() {
         coarse.objective
     );
 }
+
+#[test]
+fn the_check_between_frames_samples_the_plan_frames_among_its_own() {
+    use liftsim::plan::between_frames::{checked_frames, MAX_CHECKED_FRAMES, REFINEMENT};
+    use liftsim::plan::motion::frame_times;
+    for frames in [5, 30, 60, 120, MAX_CHECKED_FRAMES] {
+        let fine = checked_frames(frames).unwrap();
+        let (own, checked) = (frame_times(1.6, frames), frame_times(1.6, fine));
+        for (i, t) in own.iter().enumerate() {
+            assert_eq!(*t, checked[REFINEMENT * i], "frame {i} of {frames}");
+        }
+    }
+    assert_eq!(checked_frames(MAX_CHECKED_FRAMES + 1), None);
+}
+
+#[test]
+fn the_default_plan_says_its_box_passes_the_table_edge_clearance_between_its_frames() {
+    // Every limit holds at the 60 frames, but between two of them the box comes about 16.5 mm
+    // from the table's front edge against the 20 mm clearance (see the test above): the plan
+    // must say so, by how much and when, and advise 4 times the frames.
+    let task = liftsim::app::demo::default_task().unwrap();
+    let plan = plan_at(&task, 60);
+    assert!(plan.is_solved(), "{}", plan.status);
+    assert_holds_at_every_frame(&plan, 60);
+    let check = plan
+        .between_frames
+        .as_ref()
+        .expect("a solved plan is checked");
+    assert_eq!(check.frames, 237);
+    let edge = check
+        .passed
+        .iter()
+        .find(|c| c.name == "clearance.destination_surface")
+        .expect("the box's clearance from the table passed between frames");
+    assert!(!edge.upper && edge.limit == 0.02, "{edge:?}");
+    assert!(
+        edge.worst > 0.010 && edge.worst < 0.019,
+        "gap {} m between frames",
+        edge.worst
+    );
+    assert!(
+        edge.at_t_s > 0.3 && edge.at_t_s < 0.9,
+        "at {} s",
+        edge.at_t_s
+    );
+    let words = liftsim::plan::between_frames::plan_words(&plan).unwrap();
+    assert!(
+        words.contains("destination surface") && words.contains("frames = 240"),
+        "{words}"
+    );
+}
+
+#[test]
+fn a_paper_plan_that_holds_between_its_frames_reports_nothing_there() {
+    for name in ["paper_fk_a.toml", "paper_fs_b.toml"] {
+        let plan = plan_at(&paper_task(name), 60);
+        let check = plan.between_frames.as_ref().unwrap();
+        assert!(check.passed.is_empty(), "{name}: {:?}", check.passed);
+        assert_eq!(liftsim::plan::between_frames::plan_words(&plan), None);
+    }
+}

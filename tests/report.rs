@@ -98,6 +98,8 @@ fn expected_ids() -> Vec<String> {
         "subject-table",
         "task-table",
         "plan",
+        // The default plan passes its clearance from the table between its frames.
+        "between-frames",
         "filmstrip",
         "animation",
         "balance",
@@ -181,6 +183,7 @@ fn report_of_the_default_task_renders_in_chromium() {
     assert_eq!(film.matches(r#"class="frame""#).count(), 8);
     assert!(page.contains("RWL [kg]") && page.contains("LI = load / RWL"));
     assert!(page.contains("tracking.rms") && page.contains("balance.support_margin"));
+    assert!(page.contains("of the destination surface at t = 0.62 s"));
 
     let url = format!("file://{}", report.display());
     // The DOM Chromium built holds every figure.

@@ -32,9 +32,22 @@ pub fn run_batch_command(
         let v: Vec<String> = o.by_cause.iter().map(|(c, n)| format!("{c} {n}")).collect();
         format!("did not plan, by cause: {}\n", v.join(", "))
     };
+    let between = if o.between_frames.is_empty() {
+        String::new()
+    } else {
+        let mut v: Vec<(&String, &usize)> = o.between_frames.iter().collect();
+        v.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+        let v: Vec<String> = v.iter().map(|(f, n)| format!("{f} {n}")).collect();
+        format!(
+            "{} solved plans pass a limit between their frames (plan with about 4 times the \
+             frames to hold them there; each row's `between_frames`): {}\n",
+            o.passing_between_frames,
+            v.join(", ")
+        )
+    };
     Ok(format!(
         "batch: {} tasks{shard_text}: {} run now, {} already done; {} solved and passed every \
-         check, {} errors; {:.1} s\n{causes}{}\n{}\n",
+         check, {} errors; {:.1} s\n{causes}{between}{}\n{}\n",
         o.tasks_in_shard,
         o.ran,
         o.skipped,

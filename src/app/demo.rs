@@ -144,5 +144,8 @@ pub fn plan_summary(plan: &Plan) -> String {
     for note in &plan.posture_notes {
         out.push_str(&format!("  note: {note}\n"));
     }
+    if let Some(words) = crate::plan::between_frames::plan_words(plan) {
+        out.push_str(&format!("  note: {words}\n"));
+    }
     out
 }

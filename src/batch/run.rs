@@ -61,6 +61,11 @@ pub struct BatchOutcome {
     /// Rows (of the shard) whose plan did not solve, by diagnosis cause (`unknown` for rows
     /// written before diagnoses), in the causes' name order.
     pub by_cause: std::collections::BTreeMap<String, usize>,
+    /// Solved rows (of the shard) whose motion passes a limit between its frames, by limit
+    /// family (a row counts once in each family it passes), in the families' name order.
+    pub between_frames: std::collections::BTreeMap<String, usize>,
+    /// Solved rows (of the shard) whose motion passes any limit between its frames.
+    pub passing_between_frames: usize,
     /// Wall time of this run [s].
     pub wall_time_s: f64,
     /// `summary.jsonl` and `summary.csv`.
@@ -152,6 +157,14 @@ pub fn run_batch(tasks_path: &Path, out: &Path, options: &BatchOptions) -> Resul
                     .or_insert(0) += 1;
                 m
             }),
+        between_frames: rows.iter().flat_map(|r| r.between_frames.iter()).fold(
+            Default::default(),
+            |mut m, f| {
+                *m.entry(f.clone()).or_insert(0) += 1;
+                m
+            },
+        ),
+        passing_between_frames: rows.iter().filter(|r| !r.between_frames.is_empty()).count(),
         wall_time_s: started.elapsed().as_secs_f64(),
         summaries,
     })
@@ -227,6 +240,11 @@ fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
             .as_ref()
             .and_then(|d| d.change.as_ref())
             .map(|c| c.words()),
+        between_frames: plan
+            .between_frames
+            .iter()
+            .flat_map(|b| b.passed.iter().map(|c| c.name.clone()))
+            .collect(),
     };
     if !plan.is_solved() {
         if let Some(d) = &plan.status_detail {

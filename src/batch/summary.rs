@@ -71,6 +71,11 @@ pub struct SummaryRow {
     /// with `--suggest` and one was found.
     #[serde(default)]
     pub suggested_change: Option<String>,
+    /// For a solved plan: the limit families its motion passes between its frames (plan.json's
+    /// `between_frames.passed`; see [`crate::plan::between_frames`]), empty when every limit
+    /// holds there or the plan was not checked.
+    #[serde(default)]
+    pub between_frames: Vec<String>,
 }
 
 /// A finite number, else `None`.
@@ -99,6 +104,7 @@ impl SummaryRow {
             cause: None,
             diagnosis: None,
             suggested_change: None,
+            between_frames: Vec::new(),
         }
     }
 
@@ -132,6 +138,7 @@ impl SummaryRow {
             self.cause.clone().unwrap_or_default(),
             csv_field(self.diagnosis.as_deref().unwrap_or("")),
             csv_field(self.suggested_change.as_deref().unwrap_or("")),
+            csv_field(&self.between_frames.join(";")),
         ]);
         fields.join(",")
     }
@@ -161,6 +168,7 @@ pub fn csv_header() -> String {
             "cause",
             "diagnosis",
             "suggested_change",
+            "between_frames",
         ]
         .iter()
         .map(|s| s.to_string()),
@@ -306,6 +314,7 @@ mod tests {
             cause: Some("strength".into()),
             diagnosis: Some("the knee extensors would need 120 %, of their strength".into()),
             suggested_change: None,
+            between_frames: Vec::new(),
         }
     }
 

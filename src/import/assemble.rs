@@ -217,6 +217,7 @@ pub fn imported_plan(
         discomfort_weight: DEFAULT_DISCOMFORT_WEIGHT,
         box_jerk_weight: DEFAULT_BOX_JERK_WEIGHT,
         diagnosis: None,
+        between_frames: None,
     };
     plan.diagnosis = diagnosis(&plan);
     plan.status_detail = plan.diagnosis.as_ref().map(|d| d.summary.clone());

@@ -244,8 +244,9 @@ fn clearance_words(what: &str, other: &str, gap: f64, need: f64, t: f64) -> Stri
     }
 }
 
-/// A broken family in words with its physical amounts.
-fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
+/// A broken family in words with its physical amounts (the torques of a strength limit from
+/// the frame of `frames` nearest its time).
+pub(crate) fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> BrokenLimit {
     let (scale, unit) = match c.unit {
         "rad" => (180.0 / std::f64::consts::PI, "deg"),
         "rad/s" => (180.0 / std::f64::consts::PI, "deg/s"),

@@ -38,6 +38,16 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
             })
         })
         .collect();
+    let between_frames = plan.between_frames.as_ref().map(|b| {
+        json!({
+            "frames": b.frames,
+            "words": crate::plan::between_frames::plan_words(plan),
+            "passed": b.passed.iter().map(|c| json!({
+                "name": c.name, "worst": c.worst, "limit": c.limit, "at_t": c.at_t_s,
+                "unit": c.unit, "bound": if c.upper { "upper" } else { "lower" },
+            })).collect::<Vec<_>>(),
+        })
+    });
     Ok(json!({
         "format": PLAN_FORMAT,
         "task": task,
@@ -58,6 +68,7 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
         "diagnosis": plan.diagnosis.as_ref().map(|d| d.to_json()),
         "frames": frames,
         "constraints": constraints,
+        "between_frames": between_frames,
         "niosh": niosh_json_value(plan),
         "units": {
             "t": "s", "q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m", "strength": "N m",

@@ -1,6 +1,7 @@
 //! Planning a lift: the parametrised joint trajectories of Hsiang & Ayoub (1994), the
 //! objective and named constraints, and the solvers.
 
+pub mod between_frames;
 pub mod collision;
 pub mod diagnosis;
 pub mod dp;

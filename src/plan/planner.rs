@@ -7,6 +7,7 @@ use crate::body::strength_curve::StrengthModel;
 use crate::body::{BodyModel, JointId, JOINT_COUNT};
 use crate::dynamics::HeldLoad;
 use crate::error::{Error, Result};
+use crate::plan::between_frames::{check_between_frames, checked_frames, BetweenFrames};
 use crate::plan::collision::Slab;
 use crate::plan::diagnosis::{diagnose_solve, Cause, Diagnosis};
 use crate::plan::dp::{solve_dp, DpResult, DpSettings};
@@ -171,6 +172,10 @@ pub struct Plan {
     /// Why the lift did not plan, for a plan that did not solve (see
     /// [`crate::plan::diagnosis`]); `None` for a solved plan.
     pub diagnosis: Option<Diagnosis>,
+    /// The limits a solved plan passes between its frames (see
+    /// [`crate::plan::between_frames`]); `None` when not checked (a plan that did not solve, of
+    /// more than [`crate::plan::between_frames::MAX_CHECKED_FRAMES`] frames, or imported).
+    pub between_frames: Option<BetweenFrames>,
 }
 
 impl Plan {
@@ -252,6 +257,7 @@ fn failed_plan(task: Task, options: &PlanOptions, diagnosis: Diagnosis, started:
         discomfort_weight: options.problem.discomfort_weight,
         box_jerk_weight: options.problem.box_jerk_weight,
         diagnosis: Some(diagnosis),
+        between_frames: None,
     }
 }
 
@@ -616,6 +622,9 @@ fn plan_with_preference(
     };
     let constraints =
         problem.constraint_report(&result.constraints, options.sqp.feasibility_tolerance);
+    let between_frames = checked_frames(task.frames)
+        .filter(|_| result.status == SqpStatus::Solved)
+        .map(|n| check_between_frames(&problem_with(n, options.problem.clone()), &result.x));
     let motion = Motion::new(basis, initial, final_, result.x.clone())?;
     let (status, detail, binding) = match &result.status {
         SqpStatus::Solved => ("solved", None, None),
@@ -659,6 +668,7 @@ fn plan_with_preference(
         discomfort_weight: options.problem.discomfort_weight,
         box_jerk_weight: options.problem.box_jerk_weight,
         diagnosis: None,
+        between_frames,
     };
     if !plan.is_solved() {
         let diagnosis = diagnose_solve(&plan, binding.as_deref());

@@ -222,6 +222,13 @@ fn plan_section(d: &ReportData) -> String {
         m.iterations.map_or("?".into(), |i| i.to_string()),
         m.solve_time_s.map_or("?".into(), |t| format!("{t:.2}")),
     );
+    if let Some(words) = &m.between_frames {
+        let _ = write!(
+            h,
+            r#"<p id="between-frames"><b>Note:</b> {}.</p>"#,
+            esc(words)
+        );
+    }
     if let Some(dg) = &m.diagnosis {
         let _ = write!(
             h,

@@ -77,6 +77,9 @@ pub struct PlanMeta {
     /// For a plan that did not solve: its diagnosis's summary, the change that makes it
     /// feasible and the alternatives, in words (plan.json's `diagnosis`).
     pub diagnosis: Option<DiagnosisText>,
+    /// For a solved plan that passes limits between its frames: which, by how much and what to
+    /// do, in words (plan.json's `between_frames.words`).
+    pub between_frames: Option<String>,
 }
 
 /// A plan's diagnosis as the report shows it.
@@ -153,6 +156,10 @@ impl PlanMeta {
             solve_time_s: v.get("solve_time_s").and_then(Value::as_f64),
             constraints,
             diagnosis: v.get("diagnosis").and_then(DiagnosisText::from_json),
+            between_frames: v
+                .pointer("/between_frames/words")
+                .and_then(Value::as_str)
+                .map(String::from),
         }
     }
 }

@@ -1,0 +1,130 @@
+//! The limits a plan passes between its frames. The planner holds every limit at the frames
+//! only; a coarse plan may pass one between two frames (the default task's box comes nearer the
+//! table's edge than its clearance between its 60 frames). The plan's motion, a polynomial, is
+//! evaluated at [`REFINEMENT`] times the frames, and every limit it passes there by more than
+//! the model's accuracy is reported, so that a user knows when to plan at more frames.
+
+use crate::plan::diagnosis::broken_limit;
+use crate::plan::planner::{ConstraintReport, Plan};
+use crate::plan::problem::{FrameValues, LiftProblem, RowInfo};
+use crate::plan::sqp::NonlinearProgram;
+
+/// Frames between two of the plan's [-]: the check samples the motion this many times as
+/// finely (the plan's own frames among the samples).
+pub const REFINEMENT: usize = 4;
+
+/// Plans of more frames than this [-] are not checked between them. A motion's excursion past
+/// a limit between two frames shrinks with the square of their spacing, so above 250 frames it
+/// is at most a seventeenth of what it is at 60 (the default task's 3.4 mm would be 0.2 mm),
+/// below the tolerances here; and the check's cost, which grows with the frames, would reach
+/// a tenth of a second at 1,000.
+pub const MAX_CHECKED_FRAMES: usize = 250;
+
+/// A length [m] a plan may pass a limit by between frames without it being reported: below
+/// the model's accuracy (its segments' lengths are tabulated to the millimetre).
+pub const LENGTH_TOLERANCE_M: f64 = 0.001;
+
+/// The share [-] of a limit's scale (strength, range of motion, the rate bounds) a plan may
+/// pass it by between frames without it being reported.
+pub const SHARE_TOLERANCE: f64 = 0.01;
+
+/// The frame count [-] a plan of `frames` frames is checked at: [`REFINEMENT`] samples per
+/// interval of its own. `None` above [`MAX_CHECKED_FRAMES`].
+pub fn checked_frames(frames: usize) -> Option<usize> {
+    (frames <= MAX_CHECKED_FRAMES).then(|| REFINEMENT * (frames.max(2) - 1) + 1)
+}
+
+/// What a check between a plan's frames found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BetweenFrames {
+    /// Frames the motion was evaluated at [-] (see [`checked_frames`]).
+    pub frames: usize,
+    /// Each family whose limit the motion passes by more than the tolerances, with its worst
+    /// value and when [unit of the family; s]; empty when every limit holds.
+    pub passed: Vec<ConstraintReport>,
+}
+
+/// The limits of `fine` (the plan's problem at [`checked_frames`]) that the motion of
+/// parameters `x` passes by more than [`LENGTH_TOLERANCE_M`] (lengths) or
+/// [`SHARE_TOLERANCE`] of their scale (everything else).
+pub fn check_between_frames(fine: &LiftProblem, x: &[f64]) -> BetweenFrames {
+    let values = fine.evaluate(x, false).constraints;
+    let mut passed: Vec<ConstraintReport> = Vec::new();
+    for (row, &c) in fine.rows().iter().zip(&values) {
+        if c <= tolerance(row) {
+            continue;
+        }
+        let worst = row.value(c);
+        match passed.iter_mut().find(|r| r.name == row.family) {
+            Some(r) => {
+                let worse = if row.upper {
+                    worst > r.worst
+                } else {
+                    worst < r.worst
+                };
+                if worse {
+                    (r.worst, r.limit, r.at_t_s) = (worst, row.limit, row.t_s);
+                }
+            }
+            None => passed.push(ConstraintReport {
+                name: row.family.clone(),
+                worst,
+                limit: row.limit,
+                unit: row.unit,
+                upper: row.upper,
+                at_t_s: row.t_s,
+                satisfied: false,
+            }),
+        }
+    }
+    BetweenFrames {
+        frames: fine.times().len(),
+        passed,
+    }
+}
+
+/// The scaled value [-] above which `row` counts as passed.
+fn tolerance(row: &RowInfo) -> f64 {
+    if row.unit == "m" {
+        LENGTH_TOLERANCE_M / row.scale
+    } else {
+        SHARE_TOLERANCE
+    }
+}
+
+/// One sentence for a user: which limits the plan passes between its frames, by how much, and
+/// what to do, the torques of a strength limit from the nearest of the plan's `frames`. `None`
+/// when every limit holds.
+pub fn describe(
+    check: &BetweenFrames,
+    plan_frames: usize,
+    frames: &[FrameValues],
+) -> Option<String> {
+    if check.passed.is_empty() {
+        return None;
+    }
+    let each: Vec<String> = check
+        .passed
+        .iter()
+        .map(|r| broken_limit(r, frames).words)
+        .collect();
+    let n = check.passed.len();
+    Some(format!(
+        "between its frames (checked at {} frames) the plan passes {n} limit{}: {}; plan with \
+         frames = {} or more to hold {} there too",
+        check.frames,
+        if n == 1 { "" } else { "s" },
+        each.join("; "),
+        REFINEMENT * plan_frames,
+        if n == 1 { "it" } else { "them" },
+    ))
+}
+
+/// [`describe`] for `plan`'s own check; `None` when it was not checked or every limit holds.
+pub fn plan_words(plan: &Plan) -> Option<String> {
+    describe(
+        plan.between_frames.as_ref()?,
+        plan.task.frames,
+        &plan.frames,
+    )
+}
