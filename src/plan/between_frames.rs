@@ -13,11 +13,10 @@ use crate::plan::sqp::NonlinearProgram;
 /// finely (the plan's own frames among the samples).
 pub const REFINEMENT: usize = 4;
 
-/// Plans of more frames than this [-] are not checked between them. A motion's excursion past
-/// a limit between two frames shrinks with the square of their spacing, so above 250 frames it
-/// is at most a seventeenth of what it is at 60 (the default task's 3.4 mm would be 0.2 mm),
-/// below the tolerances here; and the check's cost, which grows with the frames, would reach
-/// a tenth of a second at 1,000.
+/// Plans of more frames than this [-] are not checked between them: their frames are at most
+/// 1/249 of the lift apart (6.4 ms in 1.6 s), where 2 of 100 of the 1,000-task study's lifts
+/// passed a limit between frames, by 1.3 mm (30 frames: all 97 solved, by 10.5 mm); and the
+/// check's cost, which grows with the frames, would reach a tenth of a second at 1,000.
 pub const MAX_CHECKED_FRAMES: usize = 250;
 
 /// A length [m] a plan may pass a limit by between frames without it being reported: below
