@@ -47,6 +47,9 @@ pub struct BetweenFrames {
 /// parameters `x` passes by more than [`LENGTH_TOLERANCE_M`] (lengths) or
 /// [`SHARE_TOLERANCE`] of their scale (everything else).
 pub fn check_between_frames(fine: &LiftProblem, x: &[f64]) -> BetweenFrames {
+    // Not `LiftProblem::constraint_report`: its worst is the extreme value over all of a
+    // family's rows, whose limits differ (the box may touch the table in the set-down window,
+    // not 20 mm from it elsewhere); the worst here is among the rows that pass their limit.
     let values = fine.evaluate(x, false).constraints;
     let mut passed: Vec<ConstraintReport> = Vec::new();
     for (row, &c) in fine.rows().iter().zip(&values) {
