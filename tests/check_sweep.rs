@@ -112,11 +112,14 @@ fn faults_of(task: &str, plan: &PlanInput, dir: &Path) -> Vec<Fault> {
             caught_by: &["dynamics.mj_inverse", "tracking.feedback_share"],
             contact: &[],
         },
+        // The whole lift's feedback share cannot see this fault where the knee carries a
+        // small part of the torque (a semi-squat's hip carries most of it): the knee's own share
+        // must rise instead (below).
         Fault {
             name: format!("{task}: knee torque x 0.8"),
             plan: scaled_torque(plan, 1, 0.8),
             options: plain,
-            caught_by: &["dynamics.mj_inverse", "tracking.feedback_share"],
+            caught_by: &["dynamics.mj_inverse"],
             contact: &[],
         },
         Fault {
@@ -291,8 +294,20 @@ fn good_plans_pass_every_check_and_each_fault_is_caught_by_its_check() {
         let plan = planned(&task_file(task), &PlanOptions::default(), &dir.join(task));
         let r = check_plan(&plan, &tol, &CheckOptions::default()).unwrap();
         record(&r, task, true, &[], &mut failures);
+        let knee_share = |r: &CheckReport| r.per_joint[1].1.feedback_share;
+        let good_knee_share = knee_share(&r);
         for fault in faults_of(task, &plan, &dir.join(task)) {
             let r = check_plan(&fault.plan, &tol, &fault.options).unwrap();
+            if fault.name.contains("knee torque")
+                && knee_share(&r) < 3.0 * good_knee_share.max(0.02)
+            {
+                failures.push(format!(
+                    "fault {}: the knee's feedback share {:.1} % is not 3 times the plan's {:.1} %",
+                    fault.name,
+                    100.0 * knee_share(&r),
+                    100.0 * good_knee_share
+                ));
+            }
             record(&r, &fault.name, false, fault.caught_by, &mut failures);
             failed_by_fault.push((fault.name.clone(), failed_checks(&r)));
             if !fault.contact.is_empty() {

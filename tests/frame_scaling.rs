@@ -73,27 +73,39 @@ fn a_paper_lift_at_250_frames_has_the_objective_of_its_60_frame_plan() {
 }
 
 #[test]
-fn the_default_lift_at_250_frames_solves_and_costs_no_more_than_at_60() {
-    // At 60 frames the upright postures make this lift only because the box passes the
-    // table's front edge between two frames (3.6 mm inside the 2 cm clearance at t = 0.62 s);
-    // at 30, 250 or 1000 frames no upright lift is found, before the coarse-to-fine planner as
-    // after it, and the lift is made with the least-effort postures, for about a quarter less
-    // effort. So the fine plan must solve, hold at all its frames and cost at most 1 % more.
+fn the_default_lift_at_250_frames_solves_and_agrees_with_500() {
+    // The 60-frame plan may cost less than a finer one only by passing a limit between its
+    // frames (its box passes the table's front edge clearance between two frames), and then it
+    // must say so; from 250 frames on, the plan is the lift's own: 250 and 500 frames agree.
     let task = liftsim::app::demo::default_task().unwrap();
     let coarse = plan_at(&task, 60);
     let fine = plan_at(&task, 250);
+    let finer = plan_at(&task, 500);
     assert!(
-        coarse.is_solved() && fine.is_solved(),
-        "{} / {}",
+        coarse.is_solved() && fine.is_solved() && finer.is_solved(),
+        "{} / {} / {}",
         coarse.status,
-        fine.status
+        fine.status,
+        finer.status
     );
     assert_holds_at_every_frame(&fine, 250);
+    assert_holds_at_every_frame(&finer, 500);
+    if fine.objective > 1.01 * coarse.objective {
+        let passed = coarse.between_frames.as_ref().map_or(0, |b| b.passed.len());
+        assert!(
+            passed > 0,
+            "the 60-frame plan costs {} against {} at 250 frames and reports nothing passed \
+             between its frames",
+            coarse.objective,
+            fine.objective
+        );
+    }
+    let change = finer.objective / fine.objective - 1.0;
     assert!(
-        fine.objective < 1.01 * coarse.objective,
-        "objective {} vs {}",
-        fine.objective,
-        coarse.objective
+        change.abs() < 0.01,
+        "objective {} at 500 frames vs {} at 250",
+        finer.objective,
+        fine.objective
     );
 }
 

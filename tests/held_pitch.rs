@@ -76,7 +76,14 @@ fn a_pitched_box_is_held_in_the_dynamics_and_in_mujoco() {
         dx.abs() > 0.005,
         "the box's centre moves with its pitch: {dx}"
     );
-    let dtau = (pitched.frames[mid].tau[4] - level.frames[mid].tau[4]).abs();
+    // Over the lift, not at one instant: mid-lift the centre's shift and the box's
+    // acceleration can all but cancel at the elbow.
+    let dtau = pitched
+        .frames
+        .iter()
+        .zip(&level.frames)
+        .map(|(p, l)| (p.tau[4] - l.tau[4]).abs())
+        .fold(0.0, f64::max);
     assert!(dtau > 0.5, "the elbow feels the pitched box: {dtau} N m");
 
     let dir = temp_dir("pass");

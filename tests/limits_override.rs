@@ -70,8 +70,19 @@ fn overridden_ranges_reach_every_export_and_the_check() {
     assert!(plan.is_solved(), "{:?}", plan.status_detail);
     let used = peak(&plan.frames);
     assert!(
-        used <= narrowed_to + 1e-6 && used > narrowed_to - 3.0,
-        "hip peak {used}"
+        used <= narrowed_to + 1e-6,
+        "hip peak {used} past {narrowed_to}"
+    );
+    // The narrowed range binds, or it took away the posture the plan preferred, and the plan
+    // says which.
+    assert!(
+        used > narrowed_to - 3.0
+            || plan
+                .posture_notes
+                .iter()
+                .any(|n| (n.contains("instead") || n.contains("without it")) && n.contains("hip")),
+        "hip peak {used}, well inside {narrowed_to}, and no posture note names the hip: {:?}",
+        plan.posture_notes
     );
     write_plan(&plan, &dir).unwrap();
     let input = read_plan(&dir.join("plan.json")).unwrap();

@@ -2,11 +2,10 @@
 //! swept in 1 cm steps, out from the toes and up from the floor, plans at every step, and its
 //! start posture changes by at most [`MAX_STEP_DEG`] per step at every joint.
 //!
-//! The default's upright end posture cannot always hold the 15 kg box at the far table
-//! (its centre of pressure passes the toes as the box is set down): the fallback to the
-//! least-effort posture then changes that end posture alone and says so. Before, it changed
-//! both, and the start flipped between a stoop (knee 22 deg) and a deep squat (knee 93 deg)
-//! from one centimetre to the next.
+//! The default's upright end posture cannot always be reached in its 1.2 s (the elbow's jerk
+//! passes its bound as the box is set down): the fallback to the least-effort posture then
+//! changes that end posture alone and says so. Before, it changed both, and the start flipped
+//! between a stoop (knee 22 deg) and a deep squat (knee 93 deg) from one centimetre to the next.
 
 use liftsim::app::demo::default_task;
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
@@ -78,7 +77,8 @@ fn start_posture_moves_continuously_with_the_origin_height() {
 
 #[test]
 fn a_fallback_changes_only_the_posture_that_failed_and_says_so() {
-    // 37 cm out, the upright end posture tips the person forward as the box is set down.
+    // In the default's 1.2 s, no lift from the semi-squat start reaches the upright end posture
+    // within the elbow's jerk bound (the end's elbow moves too fast too late); in 1.4 s one does.
     let (_, plan) = plan_at(0.37, 0.0);
     assert!(plan.is_solved(), "{:?}", plan.status_detail);
     let note = plan
@@ -93,11 +93,15 @@ fn a_fallback_changes_only_the_posture_that_failed_and_says_so() {
         "{note}"
     );
     assert!(
-        note.contains("centre of pressure"),
-        "the note says why: {note}"
+        note.contains("deg/s^3") && note.contains("over its bound"),
+        "the note says why, in physical units: {note}"
     );
-    // The start is the upright one of the neighbouring origin, whose plan needs no fallback.
-    let (_, upright) = plan_at(0.38, 0.0);
+    // The start is the one of the same lift given the time, whose plan needs no fallback.
+    let mut slower = default_task().unwrap();
+    slower.origin.distance_m = 0.37;
+    slower.duration_s = 1.4;
+    let upright = plan_task(&slower, &PlanOptions::default()).unwrap();
+    assert!(upright.is_solved(), "{:?}", upright.status_detail);
     assert!(
         upright.posture_notes.is_empty(),
         "{:?}",
@@ -105,6 +109,6 @@ fn a_fallback_changes_only_the_posture_that_failed_and_says_so() {
     );
     let (a, b) = (start_deg(&plan), start_deg(&upright));
     for j in 0..5 {
-        assert!((a[j] - b[j]).abs() < MAX_STEP_DEG, "{a:?} against {b:?}");
+        assert!((a[j] - b[j]).abs() < 1e-6, "{a:?} against {b:?}");
     }
 }

@@ -189,7 +189,21 @@ fn report_of_the_default_task_renders_in_chromium() {
     assert_eq!(film.matches(r#"class="frame""#).count(), 8);
     assert!(page.contains("RWL [kg]") && page.contains("LI = load / RWL"));
     assert!(page.contains("tracking.rms") && page.contains("balance.support_margin"));
-    assert!(page.contains("of the destination surface at t = 0.62 s"));
+    // What plan.json says the plan passes between its frames, the page says too.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan_json).unwrap()).unwrap();
+    let words = json
+        .pointer("/between_frames/words")
+        .and_then(|w| w.as_str())
+        .expect("the default plan passes a limit between its frames");
+    assert!(
+        words.contains("destination surface at t = "),
+        "between frames: {words}"
+    );
+    assert!(
+        page.contains(r#"id="between-frames""#)
+            && page.contains(&liftsim::export::xml::escape(words))
+    );
 
     // The low back: the peak compression and when, as plan.json has it, and its chart with
     // both of NIOSH's limits.

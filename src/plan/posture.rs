@@ -9,7 +9,7 @@
 use crate::body::{seg, BodyModel, JointId, JOINT_COUNT};
 use crate::dynamics::scalar::V2;
 use crate::dynamics::scalar::{Dual, Real};
-use crate::dynamics::{dynamics, HeldLoad, GRAVITY_M_S2};
+use crate::dynamics::{dynamics, ChainState, HeldLoad, GRAVITY_M_S2};
 use crate::error::Result;
 use crate::plan::collision::{
     body_clearance_points, container_obstacles, obstacle_distances, signed_distance_to_box,
@@ -46,6 +46,9 @@ pub struct PosturePreference {
     pub discomfort_weight: f64,
     /// Least distance of the centre of mass from the heel and the toe tip [m].
     pub balance_margin_m: f64,
+    /// Whether a free-style posture with the box low keeps the semi-squat that people lifting
+    /// freely take ([`semi_squat_bound`]).
+    pub semi_squat: bool,
 }
 
 impl PosturePreference {
@@ -54,6 +57,7 @@ impl PosturePreference {
     pub const COMFORT: PosturePreference = PosturePreference {
         discomfort_weight: DISCOMFORT_WEIGHT,
         balance_margin_m: BALANCE_MARGIN_M,
+        semi_squat: true,
     };
     /// The least effort, ties broken toward upright standing, the centre of mass
     /// [`EFFORT_BALANCE_MARGIN_M`] inside the foot: the fallback for a lift that the
@@ -62,7 +66,17 @@ impl PosturePreference {
     pub const EFFORT: PosturePreference = PosturePreference {
         discomfort_weight: 1e-3,
         balance_margin_m: EFFORT_BALANCE_MARGIN_M,
+        semi_squat: false,
     };
+    /// This preference without the free style's semi-squat: where no semi-squat posture
+    /// reaches the box, and for the via postures of starting guesses (they shape a path, not
+    /// how the person stands).
+    pub fn without_semi_squat(self) -> PosturePreference {
+        PosturePreference {
+            semi_squat: false,
+            ..self
+        }
+    }
 }
 
 /// Least distance of a static posture's centre of mass from the heel and the toe tip [m]: the
@@ -82,6 +96,25 @@ pub const SQUAT_MIN_POSTURAL_INDEX: f64 = 2.0 / 3.0;
 /// Stoop: the largest postural index, the lower third (the knees nearly straight, the trunk
 /// bent).
 pub const STOOP_MAX_POSTURAL_INDEX: f64 = 1.0 / 3.0;
+/// Free style with the box on the floor: the least postural index of a predicted posture, the
+/// middle of the semi-squat third. Left to choose, people lifting from the floor neither stoop
+/// nor squat fully but semi-squat, the knees and the trunk both bent (Burgess-Limerick &
+/// Abernethy 1997, "Qualitatively different modes of manual lifting", Int J Ind Ergon
+/// 19:413-417; Burgess-Limerick, Abernethy, Neal & Kippers 1995, "Self-selected manual
+/// lifting technique: functional consequences of the interjoint coordination", Human Factors
+/// 37:395-411). Effort and discomfort alone predict a stoop there.
+pub const FREE_FLOOR_MIN_POSTURAL_INDEX: f64 = 0.5;
+
+/// The least postural index of a free-style posture for a box whose bottom rests
+/// `box_bottom_height_m` [m] above the floor: [`FREE_FLOOR_MIN_POSTURAL_INDEX`] on the floor,
+/// falling linearly to none with the bottom at the standing knee's height, above which people
+/// reach the box without bending the knees. Linear in the height, so that the predicted
+/// posture moves continuously with the task.
+pub fn semi_squat_bound(model: &BodyModel, box_bottom_height_m: f64) -> f64 {
+    let knee = ChainState::at_rest(model, &[0.0; JOINT_COUNT]).joint_m[JointId::Knee.index()].y;
+    FREE_FLOOR_MIN_POSTURAL_INDEX * (1.0 - box_bottom_height_m / knee).clamp(0.0, 1.0)
+}
+
 /// Weight of the discomfort term, per joint, of each angle's displacement from upright
 /// standing as a fraction of its range of motion, squared [-] (see [`discomfort`]).
 pub const DISCOMFORT_WEIGHT: f64 = 4.0;
@@ -304,7 +337,16 @@ impl PostureGoal<'_> {
                 knee - (ankle + hip).scale(STOOP_MAX_POSTURAL_INDEX),
                 "style.stoop.postural_index",
             ),
-            Style::Free => {}
+            Style::Free => {
+                let bottom = self.container_centre_m.1 - 0.5 * self.container.height_m;
+                let bound = semi_squat_bound(self.model, bottom);
+                if self.preference.semi_squat && bound > 0.0 {
+                    push(
+                        (ankle + hip).scale(bound) - knee,
+                        "style.free.postural_index",
+                    );
+                }
+            }
         }
         if let Some(names) = names {
             names.0 = n;
@@ -579,6 +621,9 @@ pub fn describe_failure(status: &SqpStatus) -> String {
         ["clearance", shape] => format!(
             "the box would come {metres:.3} m too near the {shape}: move the box farther out"
         ),
+        ["style", "free", _] => {
+            format!("the postural index would miss its bound by {degrees:.1} deg of knee flexion")
+        }
         ["style", style, _] => format!(
             "no {style} posture reaches the box (the postural index misses its bound by \
              {degrees:.1} deg of knee flexion): use style = \"free\" or raise the box"
