@@ -57,9 +57,8 @@ fn the_box_jerk_term_smooths_the_box_path_and_changes_no_posture() {
         smooth.status_detail
     );
     assert_eq!(smooth.box_jerk_weight, DEFAULT_BOX_JERK_WEIGHT);
-    // The start keeps the semi-squat people take from the floor. (At 1.2 s no lift from it
-    // reaches the upright end posture within the elbow's jerk bound, with or without the box
-    // jerk term: that end falls back to the least-effort one, the same for both plans below.)
+    // The start keeps the semi-squat people take from the floor. (Whichever end posture falls
+    // back, it must be the same with and without the box's jerk term: below.)
     assert!(
         !smooth
             .posture_notes

@@ -2,9 +2,9 @@
 //! swept in 1 cm steps, out from the toes and up from the floor, plans at every step, and its
 //! start posture changes by at most [`MAX_STEP_DEG`] per step at every joint.
 //!
-//! The default's upright end posture cannot always be reached in its 1.2 s (the elbow's jerk
-//! passes its bound as the box is set down): the fallback to the least-effort posture then
-//! changes that end posture alone and says so. Before, it changed both, and the start flipped
+//! The default's upright end posture cannot always hold the 15 kg box at the far table (its
+//! centre of pressure passes the toes as the box is set down): the fallback to the least-effort
+//! posture then changes that end posture alone and says so. Before, it changed both, and the start flipped
 //! between a stoop (knee 22 deg) and a deep squat (knee 93 deg) from one centimetre to the next.
 
 use liftsim::app::demo::default_task;
@@ -77,38 +77,55 @@ fn start_posture_moves_continuously_with_the_origin_height() {
 
 #[test]
 fn a_fallback_changes_only_the_posture_that_failed_and_says_so() {
-    // In the default's 1.2 s, no lift from the semi-squat start reaches the upright end posture
-    // within the elbow's jerk bound (the end's elbow moves too fast too late); in 1.4 s one does.
-    let (_, plan) = plan_at(0.37, 0.0);
-    assert!(plan.is_solved(), "{:?}", plan.status_detail);
+    // Near the default's origin the upright end posture holds at one origin and, 1 cm further,
+    // tips the person forward as the box is set down (the centre of pressure passes the toes):
+    // the plan there changes that end posture alone, says why, and keeps the start posture of
+    // its neighbour.
+    let plans: Vec<(f64, Plan)> = (35..=40)
+        .map(|cm| (cm as f64 / 100.0, plan_at(cm as f64 / 100.0, 0.0).1))
+        .collect();
+    let fell_back = |p: &Plan| p.posture_notes.iter().any(|n| n.contains("least-effort"));
+    let (fallback, upright) = plans
+        .windows(2)
+        .find_map(|w| match (fell_back(&w[0].1), fell_back(&w[1].1)) {
+            (true, false) => Some((&w[0], &w[1])),
+            (false, true) => Some((&w[1], &w[0])),
+            _ => None,
+        })
+        .unwrap_or_else(|| {
+            panic!(
+                "no neighbouring origins 0.35 to 0.40 m out where one plan falls back and the other \
+                 not: {:?}",
+                plans
+                    .iter()
+                    .map(|(d, p)| (*d, fell_back(p)))
+                    .collect::<Vec<_>>()
+            )
+        });
+    let (d, plan) = fallback;
+    assert!(plan.is_solved(), "{d} m: {:?}", plan.status_detail);
     let note = plan
         .posture_notes
         .iter()
         .find(|n| n.contains("least-effort"))
-        .unwrap_or_else(|| panic!("no fallback note: {:?}", plan.posture_notes));
+        .unwrap();
     assert!(
         note.contains("the upright end posture")
             && note.contains("least-effort end posture")
             && note.contains("the start posture kept"),
-        "{note}"
+        "{d} m: {note}"
     );
     assert!(
-        note.contains("deg/s^3") && note.contains("over its bound"),
+        note.contains("centre of pressure") && note.contains(" m "),
         "the note says why, in physical units: {note}"
     );
-    // The start is the one of the same lift given the time, whose plan needs no fallback.
-    let mut slower = default_task().unwrap();
-    slower.origin.distance_m = 0.37;
-    slower.duration_s = 1.4;
-    let upright = plan_task(&slower, &PlanOptions::default()).unwrap();
-    assert!(upright.is_solved(), "{:?}", upright.status_detail);
     assert!(
-        upright.posture_notes.is_empty(),
+        upright.1.posture_notes.is_empty(),
         "{:?}",
-        upright.posture_notes
+        upright.1.posture_notes
     );
-    let (a, b) = (start_deg(&plan), start_deg(&upright));
+    let (a, b) = (start_deg(plan), start_deg(&upright.1));
     for j in 0..5 {
-        assert!((a[j] - b[j]).abs() < 1e-6, "{a:?} against {b:?}");
+        assert!((a[j] - b[j]).abs() < MAX_STEP_DEG, "{a:?} against {b:?}");
     }
 }

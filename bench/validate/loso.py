@@ -4,9 +4,12 @@ The objective's two weights that were chosen on the calibration lifts, the motio
 weight (`--discomfort-weight`, shipped 0.1) and the box's jerk weight (`--box-jerk-weight`,
 shipped 0.05), are refitted on a grid for every calibration subject left out: the pair that
 scores best on the other subjects' repetitions is then scored on the subject left out. The score
-of a set of repetitions is the mean over the five joints of the median 20-stage sum of squares
-over its target (twice the seed's Table 2 mean; 1 = on target, lower is better); a pair under
-which any training repetition does not plan is not chosen. The predicted-postures variant only
+of a set of repetitions is the largest over the five joints of the median 20-stage sum of
+squares over its target (twice the seed's Table 2 mean; 1 = on target, lower is better): the
+acceptance targets hold joint by joint, so the weights are chosen for the joint that misses
+most, not for the mean, which one joint's good fit can buy down while another misses. A pair
+under which any training repetition does not plan is not chosen. The held-out figures of the
+mean over the joints (the score used before) are reported beside them. The predicted-postures variant only
 (the one a user gets). The grid's plans are the same `liftsim plan TASK` + `liftsim compare`
 runs as validate.py's, with the two flags added.
 
@@ -62,11 +65,29 @@ def medians(rows: list[dict]) -> dict:
 
 
 def score(rows: list[dict], targets: dict) -> float:
-    """Mean over joints of median / target; infinite when a repetition did not plan."""
+    """Largest over joints of median / target; infinite when a repetition did not plan."""
+    if not rows or not all(r["solved"] for r in rows):
+        return float("inf")
+    m = medians(rows)
+    return max(m[j] / targets[j] for j in v.JOINTS)
+
+
+def mean_score(rows: list[dict], targets: dict) -> float:
+    """Mean over joints of median / target (the score used before); infinite when a repetition
+    did not plan."""
     if not rows or not all(r["solved"] for r in rows):
         return float("inf")
     m = medians(rows)
     return sum(m[j] / targets[j] for j in v.JOINTS) / len(v.JOINTS)
+
+
+def held_out(grid, all_reps, reps_of, rows, chooser):
+    """Each subject's repetitions planned with the pair `chooser` scores best on the others."""
+    out = []
+    for reps in reps_of.values():
+        train = [r for r in all_reps if r not in reps]
+        out += rows(reps, min(grid, key=lambda w: chooser(rows(train, w))))
+    return out
 
 
 def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
@@ -107,6 +128,8 @@ def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
             "train_score": score(rows(train, chosen), targets),
         })
     solved_held = [r for r in held_rows if r["solved"]]
+    by_mean = [r for r in held_out(grid, all_reps, reps_of, rows,
+                                   lambda rs: mean_score(rs, targets)) if r["solved"]]
     return {
         "wall_s": round(time.monotonic() - t0, 1),
         "grid": {"discomfort_weight": DISCOMFORT_GRID, "box_jerk_weight": BOX_JERK_GRID},
@@ -121,6 +144,7 @@ def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
         "held_out_solved": len(solved_held),
         "held_out_repetitions": len(held_rows),
         "held_out_medians": medians(solved_held) if solved_held else None,
+        "held_out_medians_by_mean_score": medians(by_mean) if by_mean else None,
         "plans": len(runs),
         "plans_solved": sum(r["solved"] for r in runs),
     }
@@ -142,9 +166,9 @@ def loso_markdown(res: dict) -> str:
         f"{', '.join(f'{x:g}' for x in res['grid']['box_jerk_weight'])} "
         "(predicted postures; `bench/validate/loso.py`, "
         f"{res['plans']} plans, {res['plans_solved']} solved, {res['wall_s']} s). Score: the "
-        "mean over the five joints of the median sum of squares over its target (lower is "
-        "better, 1 = on target); a pair under which a training lift does not plan is not "
-        "chosen.",
+        "largest over the five joints of the median sum of squares over its target (lower is "
+        "better, 1 = on target: every joint on target), as the acceptance targets hold joint "
+        "by joint; a pair under which a training lift does not plan is not chosen.",
         "",
         f"- shipped weights (discomfort / box jerk) {w(res['shipped'])}: score "
         f"{fmt(res['shipped_score_all'])} on all subjects; best in-sample "
@@ -153,6 +177,9 @@ def loso_markdown(res: dict) -> str:
         f"{res['held_out_solved']} of {res['held_out_repetitions']} plan; median sums of "
         "squares [rad^2] " + ", ".join(
             f"{j} {fmt((res['held_out_medians'] or {}).get(j))}" for j in j5),
+        "- the same with the weights chosen by the mean over the joints instead (the score used "
+        "before): " + ", ".join(
+            f"{j} {fmt((res['held_out_medians_by_mean_score'] or {}).get(j))}" for j in j5),
         "",
         "| subject left out | weights fitted without it | score on the others | score on it "
         "| shipped weights' score on it | " + " | ".join(f"{j} held out [rad^2]" for j in j5)
