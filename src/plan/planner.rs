@@ -335,16 +335,6 @@ pub(crate) fn plan_task_with_dp(
     Ok(plan)
 }
 
-/// The box's bottom above the floor [m] and the free style's least postural index there [-]
-/// for a posture goal.
-fn semi_squat_at(model: &BodyModel, goal: &PostureGoal) -> (f64, f64) {
-    let bottom = goal.container_centre_m.1 - 0.5 * goal.container.height_m;
-    (
-        bottom,
-        crate::plan::posture::semi_squat_bound(model, bottom),
-    )
-}
-
 /// Which end posture a plan's failure implicates: the start posture for a limit broken in the
 /// first half of the lift, the end posture for one in the second half, and for a posture that
 /// could not be found, the one named; the end posture where nothing says (its balance over a
@@ -590,7 +580,7 @@ fn plan_with_preference(
         let mut p = predict_posture(&goal)?;
         let semi_squat_applies = goal.style == crate::task::Style::Free
             && goal.preference.semi_squat
-            && semi_squat_at(model, &goal).1 > 0.0;
+            && goal.semi_squat().1 > 0.0;
         if p.status != SqpStatus::Solved && semi_squat_applies {
             // The semi-squat is how people choose, not a limit of the body: where it cannot
             // reach the box, the posture is predicted without it, and the plan says so.
@@ -600,7 +590,7 @@ fn plan_with_preference(
             };
             let unstyled = predict_posture(&free)?;
             if unstyled.status == SqpStatus::Solved {
-                let (bottom, bound) = semi_squat_at(model, &goal);
+                let (bottom, bound) = goal.semi_squat();
                 posture_notes.push(format!(
                     "the semi-squat {which} posture that people lifting freely take with the \
                      box's bottom {bottom:.2} m up (postural index at least {bound:.2}) cannot \

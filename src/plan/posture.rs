@@ -180,6 +180,13 @@ pub struct PostureGoal<'a> {
 struct Names(Vec<String>);
 
 impl PostureGoal<'_> {
+    /// The box's bottom above the floor where it rests [m] and the free style's least postural
+    /// index there [-] ([`semi_squat_bound`]).
+    pub fn semi_squat(&self) -> (f64, f64) {
+        let bottom = self.container_centre_m.1 - 0.5 * self.container.height_m;
+        (bottom, semi_squat_bound(self.model, bottom))
+    }
+
     fn eval(&self, x: &[f64], names: Option<&mut Names>) -> Evaluation {
         let q: [P; JOINT_COUNT] = std::array::from_fn(|j| P::variable(x[j], j));
         let zero = [P::constant(0.0); JOINT_COUNT];
@@ -337,16 +344,16 @@ impl PostureGoal<'_> {
                 knee - (ankle + hip).scale(STOOP_MAX_POSTURAL_INDEX),
                 "style.stoop.postural_index",
             ),
-            Style::Free => {
-                let bottom = self.container_centre_m.1 - 0.5 * self.container.height_m;
-                let bound = semi_squat_bound(self.model, bottom);
-                if self.preference.semi_squat && bound > 0.0 {
+            Style::Free if self.preference.semi_squat => {
+                let (_, bound) = self.semi_squat();
+                if bound > 0.0 {
                     push(
                         (ankle + hip).scale(bound) - knee,
                         "style.free.postural_index",
                     );
                 }
             }
+            Style::Free => {}
         }
         if let Some(names) = names {
             names.0 = n;
