@@ -9,8 +9,8 @@ squares over its target (twice the seed's Table 2 mean; 1 = on target, lower is 
 acceptance targets hold joint by joint, so the weights are chosen for the joint that misses
 most, not for the mean, which one joint's good fit can buy down while another misses. A pair
 under which any training repetition does not plan is not chosen. The held-out figures of the
-mean over the joints (the score used before) are reported beside them. The predicted-postures variant only
-(the one a user gets). The grid's plans are the same `liftsim plan TASK` + `liftsim compare`
+mean over the joints (the score used before) are reported beside them. The predicted-postures
+variant only (the one a user gets). The grid's plans are the same `liftsim plan TASK` + `liftsim compare`
 runs as validate.py's, with the two flags added.
 
 A benchmark, not a test: it enforces nothing. `make validate` runs it and writes its section
@@ -64,30 +64,25 @@ def medians(rows: list[dict]) -> dict:
     return {j: statistics.median(r["ss"][j] for r in rows) for j in v.JOINTS}
 
 
+def ratios(rows: list[dict], targets: dict) -> list[float] | None:
+    """Each joint's median over its target; None when a repetition did not plan."""
+    if not rows or not all(r["solved"] for r in rows):
+        return None
+    m = medians(rows)
+    return [m[j] / targets[j] for j in v.JOINTS]
+
+
 def score(rows: list[dict], targets: dict) -> float:
     """Largest over joints of median / target; infinite when a repetition did not plan."""
-    if not rows or not all(r["solved"] for r in rows):
-        return float("inf")
-    m = medians(rows)
-    return max(m[j] / targets[j] for j in v.JOINTS)
+    r = ratios(rows, targets)
+    return float("inf") if r is None else max(r)
 
 
 def mean_score(rows: list[dict], targets: dict) -> float:
     """Mean over joints of median / target (the score used before); infinite when a repetition
     did not plan."""
-    if not rows or not all(r["solved"] for r in rows):
-        return float("inf")
-    m = medians(rows)
-    return sum(m[j] / targets[j] for j in v.JOINTS) / len(v.JOINTS)
-
-
-def held_out(grid, all_reps, reps_of, rows, chooser):
-    """Each subject's repetitions planned with the pair `chooser` scores best on the others."""
-    out = []
-    for reps in reps_of.values():
-        train = [r for r in all_reps if r not in reps]
-        out += rows(reps, min(grid, key=lambda w: chooser(rows(train, w))))
-    return out
+    r = ratios(rows, targets)
+    return float("inf") if r is None else sum(r) / len(r)
 
 
 def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
@@ -107,12 +102,16 @@ def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
     def rows(reps, w):
         return [by[(r, w)] for r in reps]
 
+    def chosen_without(s, by_score):
+        """The pair `by_score` ranks best on every subject but `s`, and those repetitions."""
+        train = [r for r in all_reps if r not in reps_of[s]]
+        return min(grid, key=lambda w: by_score(rows(train, w), targets)), train
+
     in_sample = min(grid, key=lambda w: score(rows(all_reps, w), targets))
     folds = []
     held_rows = []
     for s in subjects:
-        train = [r for r in all_reps if r not in reps_of[s]]
-        chosen = min(grid, key=lambda w: score(rows(train, w), targets))
+        chosen, train = chosen_without(s, score)
         test = rows(reps_of[s], chosen)
         shipped = rows(reps_of[s], SHIPPED)
         held_rows += test
@@ -128,8 +127,8 @@ def run_loso(liftsim: Path, out: Path, jobs: int) -> dict:
             "train_score": score(rows(train, chosen), targets),
         })
     solved_held = [r for r in held_rows if r["solved"]]
-    by_mean = [r for r in held_out(grid, all_reps, reps_of, rows,
-                                   lambda rs: mean_score(rs, targets)) if r["solved"]]
+    by_mean = [r for s in subjects for r in rows(reps_of[s], chosen_without(s, mean_score)[0])
+               if r["solved"]]
     return {
         "wall_s": round(time.monotonic() - t0, 1),
         "grid": {"discomfort_weight": DISCOMFORT_GRID, "box_jerk_weight": BOX_JERK_GRID},
