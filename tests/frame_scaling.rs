@@ -1,7 +1,7 @@
 //! Planning at a finer time resolution plans the same lift: above 60 frames the planner goes
 //! coarse to fine (the whole search at 60 frames, then the task's own frames from there), and
 //! the result must still be a plan of the task's frames, whose every limit holds at every one of
-//! them, with the objective of the 60-frame plan where that plan holds between its frames too.
+//! them (and between them), with the objective of the 60-frame plan.
 //! Timings belong in `benches/planning.rs`, not here.
 
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
@@ -73,10 +73,10 @@ fn a_paper_lift_at_250_frames_has_the_objective_of_its_60_frame_plan() {
 }
 
 #[test]
-fn the_default_lift_at_250_frames_solves_and_agrees_with_500() {
-    // The 60-frame plan may cost less than a finer one only by passing a limit between its
-    // frames (its box passes the table's front edge clearance between two frames), and then it
-    // must say so; from 250 frames on, the plan is the lift's own: 250 and 500 frames agree.
+fn the_default_lift_at_60_250_and_500_frames_is_one_lift() {
+    // The plan holds its limits between its frames (crate::plan::continuous_time): the
+    // 60-frame plan cannot save effort by passing the table's edge between two frames, as it
+    // did before, and its objective is the finer plans' within 1 %.
     let task = liftsim::app::demo::default_task().unwrap();
     let coarse = plan_at(&task, 60);
     let fine = plan_at(&task, 250);
@@ -90,23 +90,15 @@ fn the_default_lift_at_250_frames_solves_and_agrees_with_500() {
     );
     assert_holds_at_every_frame(&fine, 250);
     assert_holds_at_every_frame(&finer, 500);
-    if fine.objective > 1.01 * coarse.objective {
-        let passed = coarse.between_frames.as_ref().map_or(0, |b| b.passed.len());
+    for (frames, plan) in [(60, &coarse), (500, &finer)] {
+        let change = plan.objective / fine.objective - 1.0;
         assert!(
-            passed > 0,
-            "the 60-frame plan costs {} against {} at 250 frames and reports nothing passed \
-             between its frames",
-            coarse.objective,
+            change.abs() < 0.01,
+            "objective {} at {frames} frames vs {} at 250",
+            plan.objective,
             fine.objective
         );
     }
-    let change = finer.objective / fine.objective - 1.0;
-    assert!(
-        change.abs() < 0.01,
-        "objective {} at 500 frames vs {} at 250",
-        finer.objective,
-        fine.objective
-    );
 }
 
 #[test]
@@ -124,10 +116,11 @@ fn the_check_between_frames_samples_the_plan_frames_among_its_own() {
 }
 
 #[test]
-fn the_default_plan_says_its_box_passes_the_table_edge_clearance_between_its_frames() {
-    // Every limit holds at the 60 frames, but between two of them the box comes about 16.5 mm
-    // from the table's front edge against the 20 mm clearance (see the test above): the plan
-    // must say so, by how much and when, and advise 4 times the frames.
+fn the_default_plan_holds_its_box_clear_of_the_table_edge_between_its_frames() {
+    // Held at the 60 frames only, the box came about 16.5 mm from the table's front edge
+    // between two of them, against the 20 mm clearance. The planner finds that pass at 8 times
+    // the frames and holds the clearance there too: the check between frames finds nothing,
+    // and the plan names the times it held.
     let task = liftsim::app::demo::default_task().unwrap();
     let plan = plan_at(&task, 60);
     assert!(plan.is_solved(), "{}", plan.status);
@@ -136,28 +129,24 @@ fn the_default_plan_says_its_box_passes_the_table_edge_clearance_between_its_fra
         .between_frames
         .as_ref()
         .expect("a solved plan is checked");
-    assert_eq!(check.frames, 237);
-    let edge = check
-        .passed
-        .iter()
-        .find(|c| c.name == "clearance.destination_surface")
-        .expect("the box's clearance from the table passed between frames");
-    assert!(!edge.upper && edge.limit == 0.02, "{edge:?}");
-    assert!(
-        edge.worst > 0.010 && edge.worst < 0.019,
-        "gap {} m between frames",
-        edge.worst
-    );
-    assert!(
-        edge.at_t_s > 0.3 && edge.at_t_s < 0.9,
-        "at {} s",
-        edge.at_t_s
-    );
+    assert_eq!(check.frames, 473);
+    assert!(check.passed.is_empty(), "{:?}", check.passed);
     let words = liftsim::plan::between_frames::plan_words(&plan).unwrap();
     assert!(
-        words.contains("destination surface") && words.contains("frames = 240"),
+        words.contains("holds every limit between its frames too"),
         "{words}"
     );
+    assert!(
+        check.held_at_s.iter().any(|t| *t > 0.3 && *t < 0.9),
+        "held at {:?} s",
+        check.held_at_s
+    );
+    let edge = plan
+        .constraints
+        .iter()
+        .find(|c| c.name == "clearance.destination_surface")
+        .unwrap();
+    assert!(edge.satisfied, "{edge:?}");
 }
 
 #[test]

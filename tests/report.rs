@@ -99,7 +99,7 @@ fn expected_ids() -> Vec<String> {
         "subject-table",
         "task-table",
         "plan",
-        // The default plan passes its clearance from the table between its frames.
+        // The default plan's limits are held between its frames as well as at them.
         "between-frames",
         "filmstrip",
         "animation",
@@ -189,15 +189,15 @@ fn report_of_the_default_task_renders_in_chromium() {
     assert_eq!(film.matches(r#"class="frame""#).count(), 8);
     assert!(page.contains("RWL [kg]") && page.contains("LI = load / RWL"));
     assert!(page.contains("tracking.rms") && page.contains("balance.support_margin"));
-    // What plan.json says the plan passes between its frames, the page says too.
+    // What plan.json says of the plan's limits between its frames, the page says too.
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&plan_json).unwrap()).unwrap();
     let words = json
         .pointer("/between_frames/words")
         .and_then(|w| w.as_str())
-        .expect("the default plan passes a limit between its frames");
+        .expect("the default plan's limits were held between its frames");
     assert!(
-        words.contains("destination surface at t = "),
+        words.contains("holds every limit between its frames too"),
         "between frames: {words}"
     );
     assert!(

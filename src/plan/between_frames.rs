@@ -1,8 +1,9 @@
-//! The limits a plan passes between its frames. The planner holds every limit at the frames
-//! only; a coarse plan may pass one between two frames (the default task's box comes nearer the
-//! table's edge than its clearance between its 60 frames). The plan's motion, a polynomial, is
-//! evaluated at [`REFINEMENT`] times the frames, and every limit it passes there by more than
-//! the model's accuracy is reported, so that a user knows when to plan at more frames.
+//! The limits a plan passes between its frames. The planner's problem holds every limit at the
+//! frames; a motion may pass one between two of them (before the planner held them there, the
+//! default task's box came 16 mm from the table's edge, against its 20 mm, between its 60
+//! frames). The plan's motion, a polynomial, is evaluated at [`REFINEMENT`] times the frames;
+//! the SQP planner holds every limit it passes there ([`crate::plan::continuous_time`]), and
+//! what any plan still passes by more than the tolerances is reported, so that a user knows.
 
 use crate::plan::diagnosis::broken_limit;
 use crate::plan::planner::{ConstraintReport, Plan};
@@ -11,7 +12,7 @@ use crate::plan::sqp::NonlinearProgram;
 
 /// Frames between two of the plan's [-]: the check samples the motion this many times as
 /// finely (the plan's own frames among the samples).
-pub const REFINEMENT: usize = 4;
+pub const REFINEMENT: usize = 8;
 
 /// Plans of more frames than this [-] are not checked between them: their frames are at most
 /// 1/249 of the lift apart (6.4 ms in 1.6 s), where 2 of 100 of the 1,000-task study's lifts
@@ -21,11 +22,11 @@ pub const MAX_CHECKED_FRAMES: usize = 250;
 
 /// A length [m] a plan may pass a limit by between frames without it being reported: below
 /// the model's accuracy (its segments' lengths are tabulated to the millimetre).
-pub const LENGTH_TOLERANCE_M: f64 = 0.001;
+pub const LENGTH_TOLERANCE_M: f64 = 0.0005;
 
 /// The share [-] of a limit's scale (strength, range of motion, the rate bounds) a plan may
 /// pass it by between frames without it being reported.
-pub const SHARE_TOLERANCE: f64 = 0.01;
+pub const SHARE_TOLERANCE: f64 = 0.005;
 
 /// The frame count [-] a plan of `frames` frames is checked at: [`REFINEMENT`] samples per
 /// interval of its own. `None` above [`MAX_CHECKED_FRAMES`].
@@ -41,6 +42,10 @@ pub struct BetweenFrames {
     /// Each family whose limit the motion passes by more than the tolerances, with its worst
     /// value and when [unit of the family; s]; empty when every limit holds.
     pub passed: Vec<ConstraintReport>,
+    /// The times between the frames at which the planner held the limits because its motion
+    /// had passed one there [s], sorted ([`crate::plan::continuous_time`]); empty when the
+    /// frames' limits held everywhere from the start.
+    pub held_at_s: Vec<f64>,
 }
 
 /// The limits of `fine` (the plan's problem at [`checked_frames`]) that the motion of
@@ -82,11 +87,12 @@ pub fn check_between_frames(fine: &LiftProblem, x: &[f64]) -> BetweenFrames {
     BetweenFrames {
         frames: fine.times().len(),
         passed,
+        held_at_s: Vec::new(),
     }
 }
 
 /// The scaled value [-] above which `row` counts as passed.
-fn tolerance(row: &RowInfo) -> f64 {
+pub(crate) fn tolerance(row: &RowInfo) -> f64 {
     if row.unit == "m" {
         LENGTH_TOLERANCE_M / row.scale
     } else {
@@ -95,15 +101,28 @@ fn tolerance(row: &RowInfo) -> f64 {
 }
 
 /// One sentence for a user: which limits the plan passes between its frames, by how much, and
-/// what to do, the torques of a strength limit from the nearest of the plan's `frames`. `None`
-/// when every limit holds.
+/// what to do, the torques of a strength limit from the nearest of the plan's `frames`; or,
+/// where it passes none but the planner held limits between its frames, when. `None` when
+/// every limit held between the frames from the start.
 pub fn describe(
     check: &BetweenFrames,
     plan_frames: usize,
     frames: &[FrameValues],
 ) -> Option<String> {
     if check.passed.is_empty() {
-        return None;
+        let held = &check.held_at_s;
+        let (first, last) = (held.first()?, held.last()?);
+        let when = if held.len() == 1 {
+            format!("at t = {first:.2} s")
+        } else {
+            format!("at {} times from t = {first:.2} to {last:.2} s", held.len())
+        };
+        return Some(format!(
+            "the plan holds every limit between its frames too (checked at {} frames): where \
+             its motion had passed one between two frames, the planner held the limits there as \
+             well, {when}",
+            check.frames
+        ));
     }
     let each: Vec<String> = check
         .passed

@@ -60,6 +60,7 @@ pub fn plan_json(plan: &Plan) -> Result<Value> {
         json!({
             "frames": b.frames,
             "words": crate::plan::between_frames::plan_words(plan),
+            "held_at_s": b.held_at_s,
             "passed": b.passed.iter().map(|c| json!({
                 "name": c.name, "worst": c.worst, "limit": c.limit, "at_t": c.at_t_s,
                 "unit": c.unit, "bound": if c.upper { "upper" } else { "lower" },

@@ -3,6 +3,7 @@
 
 pub mod between_frames;
 pub mod collision;
+pub mod continuous_time;
 pub mod diagnosis;
 pub mod dp;
 pub mod files;

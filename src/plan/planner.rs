@@ -9,6 +9,7 @@ use crate::dynamics::HeldLoad;
 use crate::error::{Error, Result};
 use crate::plan::between_frames::{check_between_frames, checked_frames, BetweenFrames};
 use crate::plan::collision::Slab;
+use crate::plan::continuous_time::hold_between_frames;
 use crate::plan::diagnosis::{diagnose_solve, Cause, Diagnosis};
 use crate::plan::dp::{solve_dp, DpResult, DpSettings};
 use crate::plan::initial_guess::{motion_through, via_paths};
@@ -772,11 +773,33 @@ fn plan_with_preference(
             (r, Some(x0), Some(total))
         }
     };
+    // The SQP's plan holds its limits between its frames too (the DP's stays on its grid of
+    // postures, as the paper's method has it, and reports what it passes there).
+    let fine = checked_frames(task.frames).map(|n| problem_with(n, options.problem.clone()));
+    let (result, check_times, hold_iterations) = match (&fine, &dp_run) {
+        (Some(fine), None) if result.status == SqpStatus::Solved => {
+            let with_times = |times: &[f64]| {
+                problem_with(task.frames, options.problem.clone()).with_check_times(times)
+            };
+            let held = hold_between_frames(&with_times, fine, task.frames, result, &options.sqp)?;
+            (held.result, held.check_times, held.iterations)
+        }
+        _ => (result, Vec::new(), 0),
+    };
+    let problem = if check_times.is_empty() {
+        problem
+    } else {
+        problem.with_check_times(&check_times)
+    };
+    let sqp_iterations = sqp_iterations.map(|n| n + hold_iterations);
     let constraints =
         problem.constraint_report(&result.constraints, options.sqp.feasibility_tolerance);
-    let between_frames = checked_frames(task.frames)
+    let between_frames = fine
         .filter(|_| result.status == SqpStatus::Solved)
-        .map(|n| check_between_frames(&problem_with(n, options.problem.clone()), &result.x));
+        .map(|fine| BetweenFrames {
+            held_at_s: check_times,
+            ..check_between_frames(&fine, &result.x)
+        });
     let motion = Motion::new(basis, initial, final_, result.x.clone())?;
     let (status, detail, binding) = match &result.status {
         SqpStatus::Solved => ("solved", None, None),

@@ -211,7 +211,10 @@ pub struct LiftProblem<'a> {
     settings: ProblemSettings,
     times: Vec<f64>,
     weights: Vec<f64>,
-    /// The basis and its derivatives at each frame time.
+    /// Times between the frames [s] at which the constraints hold too, without entering the
+    /// objective (see [`LiftProblem::with_check_times`]); sorted, empty by default.
+    check_times: Vec<f64>,
+    /// The basis and its derivatives at each frame time, then at each check time.
     basis_values: Vec<BasisValues>,
     rows: Vec<RowInfo>,
     body_points: Vec<(usize, crate::body::Planar, f64, &'static str)>,
@@ -424,6 +427,7 @@ impl<'a> LiftProblem<'a> {
             settings,
             times,
             weights,
+            check_times: Vec::new(),
             basis_values,
             rows: Vec::new(),
             body_points: body_clearance_points(model),
@@ -434,11 +438,45 @@ impl<'a> LiftProblem<'a> {
             obstacles,
             held_pitch: Vec::new(),
         };
-        let mut rows = Vec::new();
-        let x0 = vec![0.0; p.basis.param_count()];
-        p.run::<f64>(&x0, Some(&mut rows));
-        p.rows = rows;
+        p.describe_rows();
         p
+    }
+
+    /// Fills [`LiftProblem::rows`] from one evaluation.
+    fn describe_rows(&mut self) {
+        let mut rows = Vec::new();
+        let x0 = vec![0.0; self.basis.param_count()];
+        self.run::<f64>(&x0, Some(&mut rows));
+        self.rows = rows;
+    }
+
+    /// The same problem with its constraints held at `times` [s] as well as at its frames: a
+    /// check time adds one frame's constraint rows (after the frames' rows, in the order of
+    /// `times`) and nothing to the objective. How a plan holds its limits between its frames
+    /// ([`crate::plan::continuous_time`]). Times outside the lift are left out, and all of them
+    /// for a problem with a measured box pitch ([`LiftProblem::with_held_pitch`]), which is
+    /// known at its frames only.
+    pub fn with_check_times(mut self, times: &[f64]) -> Self {
+        let t_end = self.basis.duration_s();
+        let mut times: Vec<f64> = times
+            .iter()
+            .copied()
+            .filter(|t| (0.0..=t_end).contains(t) && self.held_pitch.is_empty())
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        self.basis_values.truncate(self.times.len());
+        self.basis_values
+            .extend(times.iter().map(|&t| self.basis.basis_at(t)));
+        self.check_times = times;
+        self.describe_rows();
+        self
+    }
+
+    /// The check times [s] whose constraints hold besides the frames' (see
+    /// [`LiftProblem::with_check_times`]).
+    pub fn check_times(&self) -> &[f64] {
+        &self.check_times
     }
 
     /// The same problem with the box held by the hands at a prescribed pitch at each frame,
@@ -688,6 +726,11 @@ impl<'a> LiftProblem<'a> {
             let state = self.seeded::<T>(x, k);
             self.accumulate_frame(&mut sink, k, state, &mut objective, &mut residual_jacobian);
         }
+        let frames = self.times.len();
+        for (i, &t) in self.check_times.iter().enumerate() {
+            let state = self.seeded::<T>(x, frames + i);
+            self.frame_terms(&mut sink, frames + i, t, state);
+        }
         let d = objective.derivatives();
         Evaluation {
             objective: objective.value(),
@@ -740,9 +783,10 @@ impl<'a> LiftProblem<'a> {
         (residuals.iter().map(|r| r * r).sum(), sink.values)
     }
 
-    /// Index of frame `k`'s first row in [`LiftProblem::rows`] and the number of rows a frame has.
+    /// Index of frame `k`'s first row in [`LiftProblem::rows`] and the number of rows a frame
+    /// has (check times, [`LiftProblem::with_check_times`], count as frames after the last).
     pub fn frame_rows(&self, k: usize) -> (usize, usize) {
-        let per = self.rows.len() / self.times.len();
+        let per = self.rows.len() / (self.times.len() + self.check_times.len());
         (k * per, per)
     }
 
