@@ -39,8 +39,8 @@ pub fn run_batch_command(
         v.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
         let v: Vec<String> = v.iter().map(|(f, n)| format!("{f} {n}")).collect();
         format!(
-            "{} solved plans pass a limit between their frames (plan with 4 times the frames or \
-             more to hold them there; each row's `between_frames`): {}\n",
+            "{} solved plans pass a limit between their frames, which the planner could not \
+             hold there (each row's `between_frames`; plan with more frames): {}\n",
             o.passing_between_frames,
             v.join(", ")
         )

@@ -119,8 +119,8 @@ pub fn describe(
         };
         return Some(format!(
             "the plan holds every limit between its frames too (checked at {} frames): where \
-             its motion had passed one between two frames, the planner held the limits there as \
-             well, {when}",
+             its motion came within a tolerance of one between two frames, the planner held the \
+             limits there as well, {when}",
             check.frames
         ));
     }

@@ -9,7 +9,7 @@ use crate::dynamics::HeldLoad;
 use crate::error::{Error, Result};
 use crate::plan::between_frames::{check_between_frames, checked_frames, BetweenFrames};
 use crate::plan::collision::Slab;
-use crate::plan::continuous_time::hold_between_frames;
+use crate::plan::continuous_time::solve_in_continuous_time;
 use crate::plan::diagnosis::{diagnose_solve, Cause, Diagnosis};
 use crate::plan::dp::{solve_dp, DpResult, DpSettings};
 use crate::plan::initial_guess::{motion_through, via_paths};
@@ -24,7 +24,7 @@ use crate::plan::problem::{
     FrameValues, LiftProblem, Phase, ProblemSettings, StrengthFunction, Surface,
 };
 use crate::plan::sqp::{SqpSettings, SqpStatus};
-use crate::plan::two_phase::{solve_coarse_to_fine, solve_two_phase, without_jerk, COARSE_FRAMES};
+use crate::plan::two_phase::COARSE_FRAMES;
 use crate::task::{Station, Task};
 
 impl StrengthFunction for StrengthModel {
@@ -742,12 +742,15 @@ fn plan_with_preference(
             Some(solve_dp(&problem, &guesses, &key_frames, &options.dp)?)
         }
     };
-    let (result, start, sqp_iterations) = match &dp_run {
-        Some(dp) => (dp.to_sqp_result(), None, None),
+    // The SQP's plan holds its limits between its frames too (the DP's stays on its grid of
+    // postures, as the paper's method has it, and reports what it passes there).
+    let fine = checked_frames(task.frames).map(|n| problem_with(n, options.problem.clone()));
+    let (result, start, sqp_iterations, check_times) = match &dp_run {
+        Some(dp) => (dp.to_sqp_result(), None, None, Vec::new()),
         None => {
             // Geometry first, then the whole problem, from each guess in turn (coarse to fine
             // for a task with many frames).
-            let variant = |frames: usize, phase: Phase| {
+            let variant = |frames: usize, phase: Phase, times: &[f64]| {
                 problem_with(
                     frames,
                     ProblemSettings {
@@ -755,43 +758,29 @@ fn plan_with_preference(
                         ..options.problem.clone()
                     },
                 )
+                .with_check_times(times)
             };
-            let mut guess = || Ok(next_guess()?.map(|(x, _)| x));
-            let (r, x0, total) = if coarse_to_fine {
-                solve_coarse_to_fine(&problem, &variant, &mut guess, &options.sqp)?
-            } else {
-                let kinematic = variant(task.frames, Phase::Kinematic);
-                let stone = without_jerk(&options.problem, task.frames, &variant);
-                solve_two_phase(
-                    &problem,
-                    &kinematic,
-                    stone.as_ref(),
-                    &mut guess,
-                    &options.sqp,
-                )?
-            };
-            (r, Some(x0), Some(total))
-        }
-    };
-    // The SQP's plan holds its limits between its frames too (the DP's stays on its grid of
-    // postures, as the paper's method has it, and reports what it passes there).
-    let fine = checked_frames(task.frames).map(|n| problem_with(n, options.problem.clone()));
-    let (result, check_times, hold_iterations) = match (&fine, &dp_run) {
-        (Some(fine), None) if result.status == SqpStatus::Solved => {
-            let with_times = |times: &[f64]| {
+            let full = |times: &[f64]| {
                 problem_with(task.frames, options.problem.clone()).with_check_times(times)
             };
-            let held = hold_between_frames(&with_times, fine, task.frames, result, &options.sqp)?;
-            (held.result, held.check_times, held.iterations)
+            let mut guess = || Ok(next_guess()?.map(|(x, _)| x));
+            let (r, x0, total, times) = solve_in_continuous_time(
+                &full,
+                &variant,
+                task.frames,
+                fine.as_ref(),
+                coarse_to_fine,
+                &mut guess,
+                &options.sqp,
+            )?;
+            (r, Some(x0), Some(total), times)
         }
-        _ => (result, Vec::new(), 0),
     };
     let problem = if check_times.is_empty() {
         problem
     } else {
         problem.with_check_times(&check_times)
     };
-    let sqp_iterations = sqp_iterations.map(|n| n + hold_iterations);
     let constraints =
         problem.constraint_report(&result.constraints, options.sqp.feasibility_tolerance);
     let between_frames = fine
