@@ -24,7 +24,9 @@ Motion: per joint an 8th-order polynomial theta(s) = sum a_i s^i, s = t/T, its n
 coefficients the NLP variables and the boundary conditions (theta(0), theta(T), zero velocity
 at both ends, zero acceleration at T) linear equalities: the same feasible set as liftsim's
 Jacobi basis. Objective: trapezoidal sum over the frames of sum_j (tau_j / S_j)^2 [s].
-Constraints: every family of liftsim's, each row scaled as liftsim scales it (value <= 0 holds).
+Constraints: every family of liftsim's, each row scaled as liftsim scales it (value <= 0 holds),
+at the frames and at the times between them where liftsim held its limits too (plan.json's
+`between_frames.held_at_s`).
 IPOPT is solved from two starts: the plan's `start_coefficients`, the guess liftsim's SQP began
 its winning solve from (same formulation, same start: the fair comparison, `ipopt` in OUT.json),
 and the minimum-degree blend theta_I + (theta_F - theta_I)(6s^2 - 8s^3 + 3s^4), a straight path
@@ -336,6 +338,7 @@ class Formulation:
         self.body_points = self._body_points()
         last = self.n - 1
         self.times = [self.T if i == last else self.T * i / last for i in range(self.n)]
+        self.held_at_s = list((plan.get("between_frames") or {}).get("held_at_s") or [])
         dt = self.T / last
         self.weights = [0.5 * dt if k in (0, last) else dt for k in range(self.n)]
 
@@ -481,6 +484,12 @@ class Formulation:
             rows += r
             self.meta += meta
             taus += tau
+        # The times between the frames at which liftsim held its limits too (plan.json's
+        # between_frames.held_at_s): their rows, and nothing in the objective.
+        for t in self.held_at_s:
+            _, r, meta, _ = self.frame(t, a)
+            rows += r
+            self.meta += meta
         eq = []
         for j in range(5):
             c = a[j]
