@@ -15,6 +15,7 @@ pub mod posture;
 pub mod problem;
 pub mod read;
 pub mod sqp;
+pub(crate) mod strategy;
 pub mod suggest;
 pub mod task_change;
 pub mod two_phase;
