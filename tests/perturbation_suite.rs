@@ -2,7 +2,8 @@
 //! +-3 cm, load +-2 kg, origin +-2 cm, destination 3 cm nearer or higher, the other sex), each
 //! planned and checked in MuJoCo. A lift that a person makes is not impossible a few
 //! centimetres or kilograms away: at least 95 % of the suite must solve and pass `check`, and
-//! every case that does not must carry a diagnosis whose suggested change, applied, solves.
+//! every case that does not must carry a diagnosis whose suggested change, applied, solves;
+//! and no solved plan may pass a limit between its frames.
 //!
 //! The test counts outcomes, it does not time them. Run with `-- --nocapture` for the table.
 
@@ -149,6 +150,19 @@ fn small_changes_of_the_shipped_tasks_still_plan_and_pass_check() {
         }
     }
     let _ = std::fs::remove_dir_all(&root);
+    // Every solved plan holds its limits between its frames too (at 8 times its frames).
+    let between: Vec<String> = outcomes
+        .iter()
+        .filter(|(_, o)| o.plan.is_solved())
+        .filter_map(|(_, o)| {
+            let check = o.plan.between_frames.as_ref()?;
+            (!check.passed.is_empty()).then(|| format!("{}: {:?}", o.case, check.passed))
+        })
+        .collect();
+    assert!(
+        between.is_empty(),
+        "solved plans passing a limit between their frames: {between:?}"
+    );
     // Every case that does not pass is a plan that did not solve (a solved plan that fails the
     // check is the planner's error), and its diagnosis carries a change that, applied, solves.
     let mut undiagnosed = Vec::new();
