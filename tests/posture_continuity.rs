@@ -5,7 +5,9 @@
 //! The default's upright end posture cannot always hold the 15 kg box at the far table (its
 //! centre of pressure passes the toes as the box is set down): the fallback to the least-effort
 //! posture then changes that end posture alone and says so. Before, it changed both, and the start flipped
-//! between a stoop (knee 22 deg) and a deep squat (knee 93 deg) from one centimetre to the next.
+//! between a stoop (knee 22 deg) and a deep squat (knee 93 deg) from one centimetre to the next;
+//! and while the planner chose the posture to change by the time of the broken limit, the start
+//! fell back to a crouch 0.50 m out (knee 108 deg) between two semi-squats. Out to 0.60 m.
 
 use liftsim::app::demo::default_task;
 use liftsim::plan::planner::{plan_task, Plan, PlanOptions};
@@ -67,7 +69,7 @@ fn assert_continuous(origins: impl Iterator<Item = (f64, f64)>) {
 
 #[test]
 fn start_posture_moves_continuously_with_the_origin_distance() {
-    assert_continuous((35..=47).map(|cm| (cm as f64 / 100.0, 0.0)));
+    assert_continuous((35..=60).map(|cm| (cm as f64 / 100.0, 0.0)));
 }
 
 #[test]

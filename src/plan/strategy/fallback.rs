@@ -1,7 +1,8 @@
 //! The fallback between posture preferences: people stand upright where they can, and where
 //! that cannot make the lift they crouch to keep the load over their feet at the end of the
 //! lift that needs it. The plan with the upright postures first; if it fails, the least-effort
-//! posture in place of the one the failure implicates, then the other alone, then both.
+//! posture at one end (the end posture, unless the start could not be found), then at the
+//! other alone, then both.
 
 use std::time::Instant;
 
@@ -12,25 +13,18 @@ use crate::plan::planner::{Plan, PlanOptions};
 use crate::plan::posture::PosturePreference;
 use crate::task::Task;
 
-/// Which end posture a plan's failure implicates: the start posture for a limit broken in the
-/// first half of the lift, the end posture for one in the second half, and for a posture that
-/// could not be found, the one named; the end posture where nothing says (its balance over a
-/// far table is what upright postures most often cannot hold).
-fn implicated_posture(plan: &Plan) -> EndOfLift {
-    let Some(d) = &plan.diagnosis else {
-        return EndOfLift::End;
-    };
-    if let Some(limit) = d.limits.first() {
-        return if limit.at_t_s < 0.5 * plan.task.duration_s {
-            EndOfLift::Start
-        } else {
-            EndOfLift::End
-        };
-    }
-    if d.posture == Some("start") {
-        EndOfLift::Start
-    } else {
-        EndOfLift::End
+/// Which end posture changes first where the upright postures cannot make the lift: the one
+/// that could not be found, where the failure names one; otherwise the end posture. The
+/// start's semi-squat is what people are seen to take, and the upright end over a far table
+/// is what balance most often breaks. Choosing by the time of the broken limit (the start for
+/// one in the first half) let a search that ended at an infeasible lift-off turn the default's
+/// start into a crouch 0.50 m out (knee 108 deg) where the origins 1 cm either side kept the
+/// semi-squat and changed the end; on the 1,000-task study both rules plan and pass the same
+/// lifts.
+fn first_to_change(plan: &Plan) -> EndOfLift {
+    match &plan.diagnosis {
+        Some(d) if d.posture == Some("start") => EndOfLift::Start,
+        _ => EndOfLift::End,
     }
 }
 
@@ -95,9 +89,9 @@ impl EndPreferences {
 }
 
 /// Plans a validated task and its model with the preferred postures; if they cannot make the
-/// lift, with the least-effort posture in place of the one that the failure implicates (the
-/// other kept, so that a far table does not turn the start into a crouch); and only if that
-/// fails too, with both least-effort postures. `coarse_to_fine` as for
+/// lift, with the least-effort posture in place of one of them ([`first_to_change`], then the
+/// other; the unchanged one kept, so that a far table does not turn the start into a crouch);
+/// and only if that fails too, with both least-effort postures. `coarse_to_fine` as for
 /// [`super::plan_with_preference`].
 pub(crate) fn plan_with_postures(
     task: &Task,
@@ -129,10 +123,10 @@ pub(crate) fn plan_with_postures(
         .unwrap_or_else(|| preferred.status.clone());
     // People stand upright where they can; where that cannot make the lift, they crouch to
     // keep the load over their feet at the end of the lift that needs it.
-    let which = implicated_posture(&preferred);
+    let which = first_to_change(&preferred);
     let other = which.other();
-    // A limit broken mid-lift may belong to either end: the other posture is tried alone
-    // too before both change.
+    // A failure may belong to either end: the other posture is tried alone too before both
+    // change.
     let attempts = [
         (EndPreferences::effort_at(which), Some(which)),
         (EndPreferences::effort_at(other), Some(other)),
