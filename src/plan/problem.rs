@@ -465,6 +465,10 @@ impl<'a> LiftProblem<'a> {
             .collect();
         times.sort_by(f64::total_cmp);
         times.dedup();
+        if times == self.check_times {
+            // The same rows: every search phase asks for its problem this way, most with none.
+            return self;
+        }
         self.basis_values.truncate(self.times.len());
         self.basis_values
             .extend(times.iter().map(|&t| self.basis.basis_at(t)));
