@@ -14,6 +14,7 @@ use liftsim::app::model_export::{write_models, ModelFormat};
 use liftsim::app::niosh_report::{niosh_line, run_niosh};
 use liftsim::app::report::run_report;
 use liftsim::app::simulate::run_simulate;
+use liftsim::app::step::{run_step_check, run_step_plan, run_step_report};
 use liftsim::app::subject_source::{resolve_subject, SubjectArgs};
 use liftsim::app::sweep::run_sweep;
 use liftsim::body::BodyModel;
@@ -21,6 +22,7 @@ use liftsim::check::{run_check, CheckOptions};
 use liftsim::export::build_scene;
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
+use liftsim::plan::step::read_step_plan;
 use liftsim::plan::suggest::suggest_changes;
 use liftsim::sim::playback::ContactSet;
 use liftsim::task::Task;
@@ -291,6 +293,16 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             }
             let task_path = task;
             let task = Task::from_file(&task_path)?;
+            if task.step.is_some() {
+                let (text, solved) = run_step_plan(&task, &options, !no_suggest, &out)
+                    .map_err(|e| e.in_file(&task_path))?;
+                emit(&text);
+                return Ok(if solved {
+                    Outcome::Done
+                } else {
+                    Outcome::Failed
+                });
+            }
             let mut plan = plan_task(&task, &options).map_err(|e| e.in_file(&task_path))?;
             if let (Some(d), false) = (plan.diagnosis.as_mut(), no_suggest) {
                 eprintln!(
@@ -362,6 +374,21 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             let options = CheckOptions {
                 container_mass_scale,
             };
+            if let Some(step) = read_step_plan(&plan)? {
+                let report = run_step_check(&step, tolerances.as_deref(), &options)?;
+                if json {
+                    let text = serde_json::to_string_pretty(&report.to_json())
+                        .map_err(|e| Error::Export(format!("check report: {e}")))?;
+                    emit(&format!("{text}\n"));
+                } else {
+                    emit(&report.table());
+                }
+                return Ok(if report.pass() {
+                    Outcome::Done
+                } else {
+                    Outcome::Failed
+                });
+            }
             let report = run_check(&plan, tolerances.as_deref(), &options)?;
             if json {
                 let text = serde_json::to_string_pretty(&report.to_json())
@@ -375,7 +402,10 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             }
         }
         Command::Niosh { task, json } => emit(&run_niosh(&task, json)?),
-        Command::Report { plan, check, out } => emit(&run_report(&plan, check, &out)?),
+        Command::Report { plan, check, out } => match read_step_plan(&plan)? {
+            Some(step) => emit(&run_step_report(&step, check, &out)?),
+            None => emit(&run_report(&plan, check, &out)?),
+        },
         Command::Compare(args) => emit(&run_compare(&args)?),
         Command::Import(args) => emit(&run_import(&args)?),
         Command::Batch {

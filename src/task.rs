@@ -40,6 +40,47 @@ pub struct Task {
     /// (`liftsim niosh`); absent means the defaults of [`NioshParams`].
     #[serde(default)]
     pub niosh: NioshParams,
+    /// One step forward during the lift (`[step]`, docs/step.md); absent: the feet stay where
+    /// they are. With a step, the destination's `distance_m` is still measured from the ankle
+    /// where it stands at t = 0, and `duration_s` includes the step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<Step>,
+}
+
+/// The task's `[step]` table: the person lifts the box to a standing hold, steps forward with
+/// both feet by `length_m`, and lifts on from the new place (docs/step.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Step {
+    /// How far the feet move forward [m]: more than 0, at most half the stature.
+    pub length_m: f64,
+    /// Time the step takes [s] (default [`DEFAULT_STEP_DURATION_S`]), between the lift before
+    /// it and the lift after it.
+    #[serde(default = "default_step_duration")]
+    pub duration_s: f64,
+    /// Height of the box's underside above the floor while the person steps [m]; default:
+    /// the hands at the subject's standing knuckle height, as in the paper's floor-to-knuckle
+    /// lift (capped at the destination's height).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_height_m: Option<f64>,
+    /// Horizontal distance from the ankle to the box's centre while the person steps [m];
+    /// default: half the box's width plus [`DEFAULT_HOLD_GAP_M`], the paper tasks' hold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_distance_m: Option<f64>,
+}
+
+/// Default time a step takes [s]: one step of walking at about 110 steps per minute.
+pub const DEFAULT_STEP_DURATION_S: f64 = 0.55;
+
+/// Default gap between the ankle and the box's near face while stepping [m] (the paper tasks'
+/// held boxes: centre 0.30 m from the ankle for a 0.30 m wide box).
+pub const DEFAULT_HOLD_GAP_M: f64 = 0.15;
+
+/// Shortest lift before or after a step [s].
+pub const MIN_STEP_PHASE_S: f64 = 0.3;
+
+fn default_step_duration() -> f64 {
+    DEFAULT_STEP_DURATION_S
 }
 
 fn default_frames() -> usize {
@@ -544,6 +585,9 @@ impl Task {
                 }
             }
         }
+        if let Some(step) = &self.step {
+            self.validate_step(step)?;
+        }
         let n = &self.niosh;
         positive("niosh.frequency_lifts_per_min", n.frequency_lifts_per_min)?;
         positive("niosh.duration_h", n.duration_h)?;
@@ -552,6 +596,76 @@ impl Task {
                 "niosh.duration_h",
                 format!("{} h", n.duration_h),
                 "the NIOSH lifting equation covers work durations up to 8 h",
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_step(&self, step: &Step) -> Result<()> {
+        positive("step.length_m", step.length_m)?;
+        let longest = 0.5 * self.subject.stature_m;
+        if step.length_m > longest {
+            return Err(Error::out_of_range(
+                "step.length_m",
+                format!("{} m", step.length_m),
+                format!(
+                    "a step is at most half the stature ({longest:.2} m; a walking step is about \
+                     0.4 of it); shorten the step or move the destination nearer"
+                ),
+            ));
+        }
+        positive("step.duration_s", step.duration_s)?;
+        let lifting = self.duration_s - step.duration_s;
+        if lifting < 2.0 * MIN_STEP_PHASE_S {
+            return Err(Error::out_of_range(
+                "step.duration_s",
+                format!("{} s of a {} s lift", step.duration_s, self.duration_s),
+                format!(
+                    "the lifts before and after the step need at least {MIN_STEP_PHASE_S} s \
+                     each: make duration_s at least {:.2} s or the step shorter",
+                    step.duration_s + 2.0 * MIN_STEP_PHASE_S
+                ),
+            ));
+        }
+        if let Some(h) = step.hold_height_m {
+            finite("step.hold_height_m", h)?;
+            if !(0.0..=2.2).contains(&h) {
+                return Err(Error::out_of_range(
+                    "step.hold_height_m",
+                    format!("{h} m"),
+                    "the box's underside is held 0 to 2.2 m above the floor",
+                ));
+            }
+        }
+        if let Some(d) = step.hold_distance_m {
+            positive("step.hold_distance_m", d)?;
+            if d - 0.5 * self.container.width_m <= 0.0 {
+                return Err(Error::out_of_range(
+                    "step.hold_distance_m",
+                    format!("{d} m"),
+                    "the container's near face would be behind the ankle; increase the distance",
+                ));
+            }
+        }
+        let after = self.destination.distance_m - step.length_m;
+        if after - 0.5 * self.container.width_m <= 0.0 {
+            return Err(Error::out_of_range(
+                "step.length_m",
+                format!("{} m", step.length_m),
+                format!(
+                    "after the step the destination ({} m from the starting ankle) would be \
+                     {after:.2} m from the ankle, the box's near face behind it; shorten the \
+                     step to at most {:.2} m",
+                    self.destination.distance_m,
+                    self.destination.distance_m - 0.5 * self.container.width_m - 0.05
+                ),
+            ));
+        }
+        if self.destination.held || self.origin.held {
+            return Err(Error::Invalid(
+                "step: a lift with a step runs from a surface to a surface; a box held at the \
+                 origin or the destination is one lift, without [step]"
+                    .into(),
             ));
         }
         Ok(())

@@ -9,6 +9,7 @@ pub mod model_export;
 pub mod niosh_report;
 pub mod report;
 pub mod simulate;
+pub mod step;
 pub mod subject_source;
 pub mod summary;
 pub mod sweep;

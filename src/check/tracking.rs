@@ -10,13 +10,16 @@ use crate::error::Result;
 use crate::plan::read::PlanInput;
 use crate::sim::playback::TrackingResult;
 
-/// `simulation.completed`: the run reached T [s] without diverging.
+/// `simulation.completed`: the run reached T [s] without diverging. The run takes the whole
+/// time steps nearest T, so it ends within half a step of it (a lift of 1.3981 s ends at
+/// 1.398 s).
 pub(super) fn completed(smp: &Samples, tr: &TrackingResult, duration: f64) -> Check {
     let simulated = smp.t.last().copied().unwrap_or(0.0);
+    let half_step = 0.5 * crate::export::MjcfOptions::default().timestep_s;
     Check::lower(
         "simulation.completed",
         simulated,
-        duration - 1e-9,
+        (duration - half_step).max(0.0) - 1e-9,
         "s",
         match tr.diverged_at_s {
             Some(t) => format!("the simulation diverged at {t:.3} s"),

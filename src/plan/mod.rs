@@ -15,6 +15,7 @@ pub mod posture;
 pub mod problem;
 pub mod read;
 pub mod sqp;
+pub mod step;
 pub(crate) mod strategy;
 pub mod suggest;
 pub mod task_change;

@@ -252,6 +252,14 @@ pub(crate) fn plan_task_with_dp(
 ) -> Result<Plan> {
     let started = Instant::now();
     task.validate()?;
+    if task.step.is_some() {
+        return Err(Error::Invalid(
+            "the task has a [step]: a lift with a step is planned by `liftsim plan` (two lifts, \
+             before and after the step; docs/step.md), not here; remove [step] to plan it as \
+             one lift"
+                .into(),
+        ));
+    }
     let model = crate::plan::limits::task_model(task)?;
     if let Some(refusal) = crate::plan::workstation::workstation_problem(&model, task) {
         if refusal.contradiction {

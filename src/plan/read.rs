@@ -181,6 +181,14 @@ pub fn parse_plan(text: &str, path: &Path) -> Result<PlanInput> {
         .map_err(|e| bad(format!("not a valid plan file (JSON): {e}")))?;
     match value.get("format") {
         Some(Value::String(f)) if f == PLAN_FORMAT => {}
+        Some(Value::String(f)) if f == crate::plan::step::STEP_PLAN_FORMAT => {
+            return Err(bad(
+                "this is the plan of a lift with a step: its two lifts' plans are \
+                 before_step/plan.json and after_step/plan.json beside it; give one of them \
+                 (`liftsim check` and `liftsim report` also take the whole step)"
+                    .into(),
+            ))
+        }
         Some(Value::String(f)) => {
             return Err(bad(format!(
                 "field `format` is \"{f}\", but only \"{PLAN_FORMAT}\" can be read; \

@@ -18,7 +18,7 @@ use crate::report::{CheckTable, ReportData};
 /// Frames in the filmstrip.
 pub const FILMSTRIP_FRAMES: usize = 8;
 
-const CSS: &str = r#"
+pub(crate) const CSS: &str = r#"
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; color: #212529; margin: 16px 20px; max-width: 1180px; }
 h1 { font-size: 22px; margin: 0 0 4px 0; }
 h2 { font-size: 17px; margin: 26px 0 8px 0; border-bottom: 1px solid #ced4da; padding-bottom: 3px; }

@@ -25,6 +25,7 @@ pub mod filmstrip;
 pub mod ground_reaction;
 pub mod html;
 pub mod joints;
+pub mod step;
 
 use std::path::{Path, PathBuf};
 

@@ -348,6 +348,7 @@ pub fn import_trc(path: &Path, options: &MocapOptions) -> Result<MocapImported> 
             .map(|t| t.limits.clone())
             .unwrap_or_default(),
         niosh: options.task.as_ref().map(|t| t.niosh).unwrap_or_default(),
+        step: None,
     };
     task.validate().map_err(|e| {
         bad(
