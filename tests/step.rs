@@ -9,6 +9,8 @@ use std::process::Command;
 
 use liftsim::plan::planner::{plan_task, PlanOptions};
 use liftsim::plan::step::{plan_step, step_phases};
+use liftsim::plan::suggest::plan_task_with_suggestions;
+use liftsim::plan::task_change::TaskVariable;
 use liftsim::task::Task;
 use serde_json::Value;
 
@@ -44,12 +46,31 @@ fn the_shelf_beyond_reach_needs_the_step() {
         step: None,
         ..task.clone()
     };
-    let plan = plan_task(&one_stance, &PlanOptions::default()).unwrap();
+    let plan = plan_task_with_suggestions(&one_stance, &PlanOptions::default()).unwrap();
     assert!(
         !plan.is_solved(),
         "from one stance the shelf {} m out should be beyond this person's balance: {:?}",
         task.destination.distance_m,
         plan.status_detail
+    );
+    // The refusal offers the step among its changes, planned (both lifts solve) and in words.
+    let d = plan.diagnosis.as_ref().unwrap();
+    let step = d
+        .change
+        .iter()
+        .chain(&d.alternatives)
+        .find(|c| c.variable == TaskVariable::StepLength)
+        .unwrap_or_else(|| panic!("no step among the changes: {d:?}"));
+    assert!(step.verified, "{step:?}");
+    assert!(step.from == 0.0 && step.to > 0.0, "{step:?}");
+    assert!(step.words().contains("step"), "{}", step.words());
+    let stepped = step.apply(&one_stance);
+    assert!(
+        plan_step(&stepped, &PlanOptions::default())
+            .unwrap()
+            .is_solved(),
+        "{}",
+        step.words()
     );
     // The planner of one lift refuses a task with a step in words (batch and the library's
     // callers use it).
@@ -130,7 +151,11 @@ fn a_lift_to_shoulder_height_with_a_step_plans_passes_the_check_and_its_report_s
     assert_eq!(code, 0, "{stdout}\n{stderr}");
     assert!(stdout.contains("(a lift with a step): PASS"), "{stdout}");
     assert_eq!(stdout.matches(": PASS").count(), 3, "{stdout}");
-    for c in ["step.posture_continuity", "step.at_rest"] {
+    for c in [
+        "step.posture_continuity",
+        "step.at_rest",
+        "step.realized_at_rest",
+    ] {
         assert!(stdout.contains(c), "{stdout}");
     }
     let check: Value =

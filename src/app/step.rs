@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 
 use crate::app::diagnosis_text::diagnosis_lines;
 use crate::app::niosh_report::niosh_line;
-use crate::check::{run_check, Check, CheckOptions, CheckReport};
+use crate::check::{run_check, Check, CheckOptions, CheckReport, Tolerances};
 use crate::error::{Error, Result};
 use crate::output::write_atomic;
 use crate::plan::planner::PlanOptions;
@@ -16,6 +16,7 @@ use crate::plan::read::read_plan;
 use crate::plan::step::{plan_step, write_step_plan, StepPlanFile, PHASE_DIRS};
 use crate::plan::suggest::suggest_changes;
 use crate::report::step::{step_page, StepLift};
+use crate::sim::playback::simulate_plan;
 use crate::task::Task;
 
 /// Largest difference [deg] between the first lift's last posture and the second's first.
@@ -25,8 +26,9 @@ pub const POSTURE_CONTINUITY_DEG: f64 = 0.01;
 pub const AT_REST_DEG_S: f64 = 0.01;
 
 /// Plans a task with a `[step]` into `out` and returns the lines to print and whether it
-/// solved. With `suggest`, a lift that does not plan gets the search for the smallest change
-/// of its own task (in the distances of its own stance, which the lines say).
+/// solved. With `suggest`, the lift that does not plan gets the search for the smallest change
+/// of the whole task (its own variables, the step's length among them) that makes both lifts
+/// plan.
 pub fn run_step_plan(
     task: &Task,
     options: &PlanOptions,
@@ -35,23 +37,23 @@ pub fn run_step_plan(
 ) -> Result<(String, bool)> {
     let mut plan = plan_step(task, options)?;
     if suggest {
+        let status = plan.status().to_string();
         let failed = if !plan.before.is_solved() {
-            Some((&plan.phases.before, &mut plan.before))
+            Some(&mut plan.before)
         } else {
-            match plan.after.as_mut() {
-                Some(a) if !a.is_solved() => Some((&plan.phases.after, a)),
-                _ => None,
-            }
+            plan.after.as_mut().filter(|a| !a.is_solved())
         };
-        if let Some((phase_task, lift)) = failed {
-            if let Some(d) = lift.diagnosis.as_mut() {
-                eprintln!(
-                    "status {}: searching for the smallest change that makes the lift \
-                     feasible (--no-suggest skips this)",
-                    lift.status
-                );
-                suggest_changes(phase_task, options, d);
+        if let Some(d) = failed.and_then(|lift| lift.diagnosis.as_mut()) {
+            eprintln!(
+                "status {}: searching for the smallest change that makes the lift feasible \
+                 (--no-suggest skips this)",
+                status
+            );
+            // A change from the lift's geometry is in that lift's distances, not the task's.
+            if d.change.is_some_and(|c| !c.verified) {
+                d.change = None;
             }
+            suggest_changes(task, options, d);
         }
     }
     let files = write_step_plan(&plan, out)?;
@@ -103,7 +105,8 @@ pub fn run_step_plan(
             if which == "after the step" {
                 let _ = writeln!(
                     text,
-                    "({which}, distances are from the ankle after the {:.2} m step)",
+                    "({which}: its distances are from the ankle after the {:.2} m step; a \
+                     change below is to the task's own values)",
                     plan.phases.length_m
                 );
             }
@@ -200,7 +203,8 @@ impl StepCheckReport {
 
 /// Checks a lift with a step: each lift's plan in MuJoCo on its own stance ([`run_check`],
 /// which writes each lift's `check.json`), then the step between them (the same posture at
-/// rest at both ends of it); writes the step's `check.json` beside its plan.
+/// rest at both ends of it, and the first lift at rest in MuJoCo as it ends); writes the
+/// step's `check.json` beside its plan.
 pub fn run_step_check(
     file: &StepPlanFile,
     tolerances: Option<&Path>,
@@ -231,6 +235,7 @@ pub fn run_step_check(
                 a.joints.get(joint).map_or("?", String::as_str)
             ),
         ));
+        step.push(realized_at_rest(a, file, tolerances)?);
         let (speed, joint) = largest(end.qd.iter().chain(&start.qd).map(|v| v.abs()));
         step.push(Check::upper(
             "step.at_rest",
@@ -256,6 +261,57 @@ pub fn run_step_check(
         .map_err(|e| Error::Export(format!("check.json: {e}")))?;
     write_atomic(&dir.join("check.json"), text.as_bytes())?;
     Ok(report)
+}
+
+/// Time over which the realized speed at the end of the first lift is measured [s].
+pub const REALIZED_SPEED_WINDOW_S: f64 = 0.01;
+
+/// `step.realized_at_rest`: in MuJoCo (the tracking run of [`simulate_plan`]), the first lift
+/// comes to rest at the hold. Its joints' speed over its last
+/// [`REALIZED_SPEED_WINDOW_S`] may be at most the tracking tolerance over the step's time:
+/// held still through the step at that speed, the posture would drift no more than the
+/// tracking check allows a lift's angles to.
+fn realized_at_rest(
+    before: &crate::plan::read::PlanInput,
+    file: &StepPlanFile,
+    tolerances: Option<&Path>,
+) -> Result<Check> {
+    let tol = match tolerances {
+        Some(p) => Tolerances::from_file(p)?,
+        None => Tolerances::default(),
+    };
+    let step_s = (file.at_s.1 - file.at_s.0).max(1e-3);
+    let limit = tol.tracking_max_deg / step_s;
+    let sim = simulate_plan(before)?;
+    let rows = &sim.tracking.rows;
+    let back = ((REALIZED_SPEED_WINDOW_S / sim.timestep_s).round() as usize).max(1);
+    let (speed, joint) = match rows.len().checked_sub(back + 1) {
+        Some(i) => {
+            let (a, b) = (&rows[i], &rows[rows.len() - 1]);
+            let dt = (b.t_s - a.t_s).max(1e-9);
+            largest(
+                a.q_sim
+                    .iter()
+                    .zip(&b.q_sim)
+                    .map(|(x, y)| ((y - x) / dt).abs().to_degrees()),
+            )
+        }
+        None => (f64::INFINITY, 0),
+    };
+    Ok(Check::upper(
+        "step.realized_at_rest",
+        speed,
+        limit,
+        "deg/s",
+        format!(
+            "largest simulated joint speed as the first lift ends ({}; over its last {:.0} ms): \
+             the tracking tolerance of {:.1} deg over the {:.2} s step",
+            before.joints.get(joint).map_or("?", String::as_str),
+            1e3 * REALIZED_SPEED_WINDOW_S,
+            tol.tracking_max_deg,
+            step_s
+        ),
+    ))
 }
 
 fn largest(values: impl Iterator<Item = f64>) -> (f64, usize) {

@@ -112,5 +112,11 @@ pub fn engine_line(label: &str, engine: &Engine, expected_mass_kg: f64) -> Strin
 /// The low back of a plan in one line: the peak L5/S1 compression and when, against NIOSH's
 /// 3,400 N and 6,400 N, the second model's peak beside it.
 pub fn back_line(plan: &crate::plan::planner::Plan) -> String {
+    if plan.frames.is_empty() {
+        // A lift refused before its solve (a posture or the workstation) has no motion.
+        return "L5/S1 compression: not computed: the lift has no motion (it was refused before \
+                it was planned; see why above)"
+            .into();
+    }
     crate::back::BackSummary::of(plan.frames.iter().map(|f| (f.t_s, f.back))).line()
 }

@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use crate::error::Result;
 use crate::plan::diagnosis::{Cause, Diagnosis};
 use crate::plan::planner::{plan_task, Plan, PlanOptions};
+use crate::plan::step::plan_step;
 use crate::plan::task_change::{TaskChange, TaskVariable};
 use crate::task::Task;
 
@@ -56,14 +57,19 @@ fn directions_for(cause: Cause) -> Vec<Direction> {
         Cause::Speed | Cause::Convergence => vec![(Duration, 1.0), (Load, -1.0)],
         // The back's compression grows with the load and with its reach in front of L5/S1:
         // a lighter box, one nearer and higher, more time (less inertial load).
+        // A step towards the destination shortens the reach there, as people do.
         Cause::Strength | Cause::Balance | Cause::Back => {
             let mut d = vec![(Load, -1.0), (Duration, 1.0)];
             d.extend(nearer_lower);
+            d.push((StepLength, 1.0));
             d
         }
         Cause::RangeOfMotion | Cause::Clearance | Cause::Posture | Cause::Workstation => {
             let mut d = both_ways.to_vec();
             d.push((Load, -1.0));
+            if cause != Cause::Clearance {
+                d.push((StepLength, 1.0));
+            }
             d
         }
     }
@@ -115,6 +121,10 @@ fn steps(task: &Task, (variable, sign): Direction) -> Vec<f64> {
             xs
         }
         TaskVariable::OriginHeight | TaskVariable::DestinationHeight => [0.05, 0.1, 0.2, 0.4, 0.8]
+            .iter()
+            .map(|d| v + sign * d)
+            .collect(),
+        TaskVariable::StepLength => [0.15, 0.3, 0.45, 0.6]
             .iter()
             .map(|d| v + sign * d)
             .collect(),
@@ -193,7 +203,16 @@ impl Search {
         if self.probes.fetch_add(1, Ordering::Relaxed) >= MAX_PROBES {
             return None;
         }
-        Some(plan_task(task, options).is_ok_and(|p| p.is_solved()))
+        Some(plans(task, options))
+    }
+}
+
+/// Whether `task` plans: as one lift, or with its step ([`plan_step`]).
+fn plans(task: &Task, options: &PlanOptions) -> bool {
+    if task.step.is_some() {
+        plan_step(task, options).is_ok_and(|p| p.is_solved())
+    } else {
+        plan_task(task, options).is_ok_and(|p| p.is_solved())
     }
 }
 
@@ -333,7 +352,7 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
         if found.is_empty() {
             format!(
                 "; none within the steps tried made the lift feasible (load down to a quarter, \
-                 time up to three times, places up to 1.2 m and heights up to 0.8 m{})",
+                 time up to three times, places up to 1.2 m, heights up to 0.8 m and a step up to 0.6 m{})",
                 if probes >= MAX_PROBES {
                     format!(", and the search stopped at its limit of {MAX_PROBES} plans")
                 } else {

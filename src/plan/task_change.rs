@@ -27,17 +27,21 @@ pub enum TaskVariable {
     /// `destination.surface_height_m` [m].
     #[serde(rename = "destination.surface_height_m")]
     DestinationHeight,
+    /// `step.length_m` [m]: 0 without a step (docs/step.md).
+    #[serde(rename = "step.length_m")]
+    StepLength,
 }
 
 impl TaskVariable {
     /// Every variable, in the order the diagnosis tries them.
-    pub const ALL: [TaskVariable; 6] = [
+    pub const ALL: [TaskVariable; 7] = [
         TaskVariable::Load,
         TaskVariable::Duration,
         TaskVariable::OriginDistance,
         TaskVariable::DestinationDistance,
         TaskVariable::DestinationHeight,
         TaskVariable::OriginHeight,
+        TaskVariable::StepLength,
     ];
 
     /// The task-file key, e.g. `container.mass_kg`.
@@ -49,6 +53,7 @@ impl TaskVariable {
             TaskVariable::OriginHeight => "origin.surface_height_m",
             TaskVariable::DestinationDistance => "destination.distance_m",
             TaskVariable::DestinationHeight => "destination.surface_height_m",
+            TaskVariable::StepLength => "step.length_m",
         }
     }
 
@@ -67,6 +72,8 @@ impl TaskVariable {
         match self {
             TaskVariable::Load => 0.5,
             TaskVariable::Duration => 0.05,
+            // A step is taken to the nearest 5 cm.
+            TaskVariable::StepLength => 0.05,
             _ => 0.01,
         }
     }
@@ -80,6 +87,7 @@ impl TaskVariable {
             TaskVariable::OriginHeight => task.origin.surface_height_m,
             TaskVariable::DestinationDistance => task.destination.distance_m,
             TaskVariable::DestinationHeight => task.destination.surface_height_m,
+            TaskVariable::StepLength => task.step.map_or(0.0, |s| s.length_m),
         }
     }
 
@@ -93,6 +101,7 @@ impl TaskVariable {
             TaskVariable::OriginHeight => t.origin.surface_height_m = value,
             TaskVariable::DestinationDistance => t.destination.distance_m = value,
             TaskVariable::DestinationHeight => t.destination.surface_height_m = value,
+            TaskVariable::StepLength => set_step_length(&mut t, value),
         }
         t
     }
@@ -105,6 +114,29 @@ impl TaskVariable {
             TaskVariable::Load | TaskVariable::Duration => self.value(task).abs().max(1e-9),
             _ => 0.25 * task.subject.stature_m,
         }
+    }
+}
+
+/// Sets the step's length [m] (0: no step). A task given a step also gets the step's time
+/// ([`crate::task::DEFAULT_STEP_DURATION_S`]) added to its duration, so that its lifting keeps
+/// the time it had; a task whose step is taken away loses it.
+fn set_step_length(t: &mut Task, value: f64) {
+    match (t.step.as_mut(), value > 0.0) {
+        (Some(s), true) => s.length_m = value,
+        (None, true) => {
+            t.duration_s += crate::task::DEFAULT_STEP_DURATION_S;
+            t.step = Some(crate::task::Step {
+                length_m: value,
+                duration_s: crate::task::DEFAULT_STEP_DURATION_S,
+                hold_height_m: None,
+                hold_distance_m: None,
+            });
+        }
+        (Some(s), false) => {
+            t.duration_s -= s.duration_s;
+            t.step = None;
+        }
+        (None, false) => {}
     }
 }
 
@@ -178,6 +210,20 @@ impl TaskChange {
                     m(self.from)
                 )
             }
+            TaskVariable::StepLength if self.from <= 0.0 => format!(
+                "let the person step {} forward while holding the box ([step] length_m = {:.2}, \
+                 the lift {:.2} s longer for the step; docs/step.md)",
+                m(self.to),
+                self.to,
+                crate::task::DEFAULT_STEP_DURATION_S
+            ),
+            TaskVariable::StepLength => format!(
+                "make the step {} {} (step.length_m {} instead of {})",
+                m(d.abs()),
+                if d > 0.0 { "longer" } else { "shorter" },
+                m(self.to),
+                m(self.from)
+            ),
         }
     }
 }
