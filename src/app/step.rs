@@ -235,7 +235,6 @@ pub fn run_step_check(
                 a.joints.get(joint).map_or("?", String::as_str)
             ),
         ));
-        step.push(realized_at_rest(a, file, tolerances)?);
         let (speed, joint) = largest(end.qd.iter().chain(&start.qd).map(|v| v.abs()));
         step.push(Check::upper(
             "step.at_rest",
@@ -249,6 +248,7 @@ pub fn run_step_check(
                     .map_or("?", String::as_str)
             ),
         ));
+        step.push(realized_at_rest(a, file, tolerances)?);
     }
     let report = StepCheckReport {
         plan_path: file.path.clone(),
