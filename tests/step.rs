@@ -252,3 +252,43 @@ fn bad_steps_are_refused_in_words_with_exit_code_2() {
     assert!(stderr.contains("before_step/plan.json"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_batch_plans_and_checks_a_lift_with_a_step() {
+    let dir = work("batch");
+    let task = Task::from_file(&step_task_path()).unwrap();
+    let line = serde_json::to_string(&task).unwrap();
+    let tasks = dir.join("tasks.jsonl");
+    std::fs::write(&tasks, format!("{line}\n")).unwrap();
+    let out = dir.join("out");
+    let (code, stdout, stderr) = run(liftsim()
+        .arg("batch")
+        .arg(&tasks)
+        .arg("-o")
+        .arg(&out)
+        .args(["--jobs", "1"]));
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    let row: Value = serde_json::from_str(
+        std::fs::read_to_string(out.join("summary.jsonl"))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(row["status"], "solved", "{row}");
+    assert_eq!(row["check"], "pass", "{row}");
+    // The L5/S1 peak is over both lifts, at its time in the whole lift.
+    let t = row["peak_compression_t_s"].as_f64().unwrap();
+    assert!((0.0..=task.duration_s).contains(&t), "{row}");
+    let lift = out.join("tasks/line-00001");
+    for f in [
+        "plan.json",
+        "check.json",
+        "before_step/plan.json",
+        "after_step/plan.json",
+    ] {
+        assert!(lift.join(f).is_file(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -20,12 +20,15 @@ use crate::batch::source::{read_tasks, BatchTask};
 use crate::batch::summary::{
     finite, read_marker, write_marker, write_summaries, SummaryAppender, SummaryRow,
 };
-use crate::check::{run_check, CheckOptions};
+use crate::check::{run_check, run_step_check, CheckOptions};
 use crate::error::{Error, Result};
 use crate::niosh::{lifting_index, RiskBand};
 use crate::output::write_atomic;
 use crate::plan::files::write_plan;
 use crate::plan::planner::{plan_task, Plan, PlanOptions};
+use crate::plan::step::{
+    plan_step, plan_step_with_suggestions, read_step_plan, write_step_plan, PHASE_DIRS,
+};
 use crate::plan::suggest::plan_task_with_suggestions;
 use crate::task::Task;
 
@@ -206,6 +209,9 @@ fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
     if let Err(e) = clear_dir(dir).and_then(|()| write_task(task, dir)) {
         return error_row(e.to_string());
     }
+    if task.step.is_some() {
+        return run_step_task(t, task, dir, options);
+    }
     let niosh = lifting_index(task);
     let plan_started = Instant::now();
     let planned = if options.suggest_changes {
@@ -270,6 +276,113 @@ fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
                 .iter()
                 .filter(|c| !c.pass)
                 .map(|c| c.name.clone())
+                .collect();
+        }
+        Err(e) => {
+            row.check = "error".into();
+            row.error = Some(format!("check: {e}"));
+        }
+    }
+    row.check_time_s = check_started.elapsed().as_secs_f64();
+    row
+}
+
+/// [`run_task`] for a task with a `[step]` ([`crate::plan::step`]): both lifts planned and
+/// written into the task's folder, checked with the step between them; the row's figures
+/// span both lifts (peaks over both, the L5/S1 peak at its time in the whole lift), its NIOSH
+/// index is that of [`crate::plan::step::StepPlan::niosh_task`], and a failed check's names are prefixed with
+/// the lift they belong to.
+fn run_step_task(t: &BatchTask, task: &Task, dir: &Path, options: &BatchOptions) -> SummaryRow {
+    let error_row =
+        |message: String| SummaryRow::error(t.index, &t.id, t.name(), &t.fingerprint, message);
+    let plan_started = Instant::now();
+    let planned = if options.suggest_changes {
+        plan_step_with_suggestions(task, &options.plan)
+    } else {
+        plan_step(task, &options.plan)
+    };
+    let plan = match planned.and_then(|p| write_step_plan(&p, dir).map(|_| p)) {
+        Ok(p) => p,
+        Err(e) => return error_row(format!("{}: {e}", t.origin)),
+    };
+    let plan_time_s = plan_started.elapsed().as_secs_f64();
+    let niosh = lifting_index(&plan.niosh_task());
+    let lifts: Vec<&Plan> = std::iter::once(&plan.before).chain(&plan.after).collect();
+    let failed = plan.failed().map(|(_, p)| p);
+    let peaks: Option<Vec<[f64; 5]>> = lifts.iter().map(|p| peak_utilisation(p)).collect();
+    let back = plan.back_summary();
+    let mut row = SummaryRow {
+        index: t.index,
+        id: t.id.clone(),
+        name: task.name.clone(),
+        status: plan.status().to_string(),
+        objective_s: finite(plan.objective()),
+        peak_utilisation: peaks
+            .map(|ps| std::array::from_fn(|j| ps.iter().map(|p| p[j]).fold(0.0, f64::max))),
+        check: "not_run".into(),
+        failing_checks: Vec::new(),
+        lifting_index: niosh.as_ref().ok().and_then(|r| finite(r.li)),
+        lifting_risk: niosh.as_ref().ok().map(|r| risk_name(r.risk()).to_string()),
+        plan_time_s,
+        check_time_s: 0.0,
+        error: niosh.err().map(|e| format!("lifting index: {e}")),
+        fingerprint: t.fingerprint.clone(),
+        cause: failed
+            .and_then(|p| p.diagnosis.as_ref())
+            .map(|d| d.cause.name().to_string()),
+        diagnosis: failed
+            .and_then(|p| p.diagnosis.as_ref())
+            .map(|d| d.summary.clone()),
+        suggested_change: failed
+            .and_then(|p| p.diagnosis.as_ref())
+            .and_then(|d| d.change.as_ref())
+            .map(|c| c.words()),
+        between_frames: lifts
+            .iter()
+            .zip(PHASE_DIRS)
+            .flat_map(|(p, which)| {
+                p.between_frames
+                    .iter()
+                    .flat_map(move |b| b.passed.iter().map(move |c| format!("{which}:{}", c.name)))
+            })
+            .collect(),
+        peak_compression_n: back.as_ref().and_then(|b| finite(b.peak_compression_n)),
+        peak_compression_t_s: back.as_ref().map(|b| b.peak_compression_t_s),
+        peak_compression_trunk_axis_n: back
+            .as_ref()
+            .and_then(|b| finite(b.peak_compression_trunk_axis_n)),
+    };
+    if !plan.is_solved() {
+        if let Some(d) = plan.status_detail() {
+            row.error.get_or_insert(d);
+        }
+        return row;
+    }
+    let check_started = Instant::now();
+    let checked = read_step_plan(&dir.join("plan.json")).and_then(|file| {
+        let file = file.ok_or_else(|| Error::Invalid("the step plan was not written".into()))?;
+        run_step_check(&file, None, &CheckOptions::default())
+    });
+    match checked {
+        Ok(report) => {
+            row.check = if report.pass() { "pass" } else { "fail" }.into();
+            row.failing_checks = report
+                .lifts
+                .iter()
+                .zip(PHASE_DIRS)
+                .flat_map(|(r, which)| {
+                    r.checks
+                        .iter()
+                        .filter(|c| !c.pass)
+                        .map(move |c| format!("{which}:{}", c.name))
+                })
+                .chain(
+                    report
+                        .step
+                        .iter()
+                        .filter(|c| !c.pass)
+                        .map(|c| c.name.clone()),
+                )
                 .collect();
         }
         Err(e) => {

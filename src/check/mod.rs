@@ -29,6 +29,7 @@ mod dynamics;
 pub mod ground_reaction;
 pub mod report;
 mod samples;
+pub mod step;
 pub mod tolerances;
 mod tracking;
 
@@ -36,6 +37,7 @@ use std::path::{Path, PathBuf};
 
 pub use checks::{check_plan, CheckOptions};
 pub use report::{Check, CheckReport, JointFigures, ToleranceSetReport, CHECK_FORMAT};
+pub use step::{run_step_check, StepCheckReport};
 pub use tolerances::{Tolerances, MEASURED_TOLERANCES_FILE};
 
 use crate::error::{Error, Result};

@@ -215,6 +215,66 @@ impl StepPlan {
     }
 }
 
+impl StepPlan {
+    /// The task as the revised NIOSH lifting equation sees a lift with a step: from the origin,
+    /// measured from the feet at t = 0, to the destination, measured from the feet after the
+    /// step (the equation's horizontal distances are from the feet at each end).
+    pub fn niosh_task(&self) -> Task {
+        Task {
+            destination: self.phases.after.destination,
+            step: None,
+            ..self.task.clone()
+        }
+    }
+
+    /// The low back over the whole lift: both lifts' frames, at their times in the whole lift.
+    pub fn back_summary(&self) -> Option<crate::back::BackSummary> {
+        let after = self.after.as_ref()?;
+        if self.before.frames.is_empty() || after.frames.is_empty() {
+            return None;
+        }
+        let offset = self.phases.resumes_at_s;
+        Some(crate::back::BackSummary::of(
+            self.before
+                .frames
+                .iter()
+                .map(|f| (f.t_s, f.back))
+                .chain(after.frames.iter().map(|f| (offset + f.t_s, f.back))),
+        ))
+    }
+
+    /// The lift that did not plan, mutably (its diagnosis is completed by a search).
+    fn failed_mut(&mut self) -> Option<&mut Plan> {
+        if !self.before.is_solved() {
+            Some(&mut self.before)
+        } else {
+            self.after.as_mut().filter(|a| !a.is_solved())
+        }
+    }
+}
+
+/// [`plan_step`], and where a lift does not plan, its diagnosis completed with the smallest
+/// change of the whole task (its own variables, the step's length among them) that makes both
+/// lifts plan ([`crate::plan::suggest::suggest_changes`]).
+pub fn plan_step_with_suggestions(task: &Task, options: &PlanOptions) -> Result<StepPlan> {
+    let mut plan = plan_step(task, options)?;
+    suggest_step_changes(&mut plan, options);
+    Ok(plan)
+}
+
+/// Completes the diagnosis of the lift of `plan` that did not plan (if any) with the smallest
+/// change of the whole task that makes both lifts plan.
+pub fn suggest_step_changes(plan: &mut StepPlan, options: &PlanOptions) {
+    let task = plan.task.clone();
+    if let Some(d) = plan.failed_mut().and_then(|lift| lift.diagnosis.as_mut()) {
+        // A change from the lift's geometry is in that lift's distances, not the task's.
+        if d.change.is_some_and(|c| !c.verified) {
+            d.change = None;
+        }
+        crate::plan::suggest::suggest_changes(&task, options, d);
+    }
+}
+
 /// Plans a task with a `[step]`: the lift before the step, then the lift after it from the
 /// posture the first ends in. Bad input is an `Err`; a lift that cannot be made is a plan whose
 /// failed lift says why.
