@@ -322,7 +322,13 @@ pub fn suggest_changes(task: &Task, options: &PlanOptions, diagnosis: &mut Diagn
             found.push(from_task);
         }
     }
-    let dirs = directions(diagnosis);
+    let mut dirs = directions(diagnosis);
+    // A step forward helps only a destination farther out than the origin (a lift away from
+    // the body); between two held places there is nothing to step between.
+    let may_step = task.destination.distance_m > task.origin.distance_m
+        && !task.origin.held
+        && !task.destination.held;
+    dirs.retain(|&(v, _)| v != TaskVariable::StepLength || may_step);
     found.extend(
         dirs.par_iter()
             .filter_map(|&d| search_direction(task, options, d, &search))
