@@ -374,30 +374,26 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             let options = CheckOptions {
                 container_mass_scale,
             };
-            if let Some(step) = read_step_plan(&plan)? {
-                let report = run_step_check(&step, tolerances.as_deref(), &options)?;
-                if json {
-                    let text = serde_json::to_string_pretty(&report.to_json())
-                        .map_err(|e| Error::Export(format!("check report: {e}")))?;
-                    emit(&format!("{text}\n"));
-                } else {
-                    emit(&report.table());
+            // A step plan is checked lift by lift and across its step; either report prints
+            // the same way.
+            let (value, table, pass) = match read_step_plan(&plan)? {
+                Some(step) => {
+                    let r = run_step_check(&step, tolerances.as_deref(), &options)?;
+                    (r.to_json(), r.table(), r.pass())
                 }
-                return Ok(if report.pass() {
-                    Outcome::Done
-                } else {
-                    Outcome::Failed
-                });
-            }
-            let report = run_check(&plan, tolerances.as_deref(), &options)?;
+                None => {
+                    let r = run_check(&plan, tolerances.as_deref(), &options)?;
+                    (r.to_json(), r.table(), r.pass())
+                }
+            };
             if json {
-                let text = serde_json::to_string_pretty(&report.to_json())
+                let text = serde_json::to_string_pretty(&value)
                     .map_err(|e| Error::Export(format!("check report: {e}")))?;
                 emit(&format!("{text}\n"));
             } else {
-                emit(&report.table());
+                emit(&table);
             }
-            if !report.pass() {
+            if !pass {
                 return Ok(Outcome::Failed);
             }
         }

@@ -22,7 +22,7 @@ use crate::batch::summary::{
 };
 use crate::check::{run_check, run_step_check, CheckOptions};
 use crate::error::{Error, Result};
-use crate::niosh::{lifting_index, RiskBand};
+use crate::niosh::{lifting_index, NioshResult, RiskBand};
 use crate::output::write_atomic;
 use crate::plan::files::write_plan;
 use crate::plan::planner::{plan_task, Plan, PlanOptions};
@@ -224,43 +224,19 @@ fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
         Err(e) => return error_row(format!("{}: {e}", t.origin)),
     };
     let plan_time_s = plan_started.elapsed().as_secs_f64();
-    let mut row = SummaryRow {
-        index: t.index,
-        id: t.id.clone(),
-        name: task.name.clone(),
-        status: plan.status.clone(),
-        objective_s: finite(plan.objective),
-        peak_utilisation: peak_utilisation(&plan),
-        check: "not_run".into(),
-        failing_checks: Vec::new(),
-        lifting_index: niosh.as_ref().ok().and_then(|r| finite(r.li)),
-        lifting_risk: niosh.as_ref().ok().map(|r| risk_name(r.risk()).to_string()),
-        plan_time_s,
-        check_time_s: 0.0,
-        error: niosh.err().map(|e| format!("lifting index: {e}")),
-        fingerprint: t.fingerprint.clone(),
-        cause: plan.diagnosis.as_ref().map(|d| d.cause.name().to_string()),
-        diagnosis: plan.diagnosis.as_ref().map(|d| d.summary.clone()),
-        suggested_change: plan
-            .diagnosis
-            .as_ref()
-            .and_then(|d| d.change.as_ref())
-            .map(|c| c.words()),
-        between_frames: plan
-            .between_frames
-            .iter()
-            .flat_map(|b| b.passed.iter().map(|c| c.name.clone()))
-            .collect(),
-        peak_compression_n: None,
-        peak_compression_t_s: None,
-        peak_compression_trunk_axis_n: None,
-    };
-    if !plan.frames.is_empty() {
-        let back = crate::back::BackSummary::of(plan.frames.iter().map(|f| (f.t_s, f.back)));
-        row.peak_compression_n = finite(back.peak_compression_n);
-        row.peak_compression_t_s = Some(back.peak_compression_t_s);
-        row.peak_compression_trunk_axis_n = finite(back.peak_compression_trunk_axis_n);
-    }
+    let mut row = planned_row(t, task, &plan.status, plan.objective, &niosh, plan_time_s);
+    row.peak_utilisation = peak_utilisation(&plan);
+    describe_failure(&mut row, plan.diagnosis.as_ref());
+    row.between_frames = plan
+        .between_frames
+        .iter()
+        .flat_map(|b| b.passed.iter().map(|c| c.name.clone()))
+        .collect();
+    record_back(
+        &mut row,
+        (!plan.frames.is_empty())
+            .then(|| crate::back::BackSummary::of(plan.frames.iter().map(|f| (f.t_s, f.back)))),
+    );
     if !plan.is_solved() {
         if let Some(d) = &plan.status_detail {
             row.error.get_or_insert_with(|| d.clone());
@@ -268,23 +244,81 @@ fn run_task(t: &BatchTask, dir: &Path, options: &BatchOptions) -> SummaryRow {
         return row;
     }
     let check_started = Instant::now();
-    match run_check(&dir.join("plan.json"), None, &CheckOptions::default()) {
-        Ok(report) => {
-            row.check = if report.pass() { "pass" } else { "fail" }.into();
-            row.failing_checks = report
-                .checks
-                .iter()
-                .filter(|c| !c.pass)
-                .map(|c| c.name.clone())
-                .collect();
+    let checked = run_check(&dir.join("plan.json"), None, &CheckOptions::default()).map(|r| {
+        let failing = r.checks.iter().filter(|c| !c.pass).map(|c| c.name.clone());
+        (r.pass(), failing.collect())
+    });
+    record_check(&mut row, checked, check_started);
+    row
+}
+
+/// A planned task's row before its check: its status and objective [s], NIOSH index, plan
+/// time [s]; its per-joint, between-frames, back and diagnosis fields empty.
+fn planned_row(
+    t: &BatchTask,
+    task: &Task,
+    status: &str,
+    objective: f64,
+    niosh: &Result<NioshResult>,
+    plan_time_s: f64,
+) -> SummaryRow {
+    SummaryRow {
+        index: t.index,
+        id: t.id.clone(),
+        name: task.name.clone(),
+        status: status.to_string(),
+        objective_s: finite(objective),
+        peak_utilisation: None,
+        check: "not_run".into(),
+        failing_checks: Vec::new(),
+        lifting_index: niosh.as_ref().ok().and_then(|r| finite(r.li)),
+        lifting_risk: niosh.as_ref().ok().map(|r| risk_name(r.risk()).to_string()),
+        plan_time_s,
+        check_time_s: 0.0,
+        error: niosh.as_ref().err().map(|e| format!("lifting index: {e}")),
+        fingerprint: t.fingerprint.clone(),
+        cause: None,
+        diagnosis: None,
+        suggested_change: None,
+        between_frames: Vec::new(),
+        peak_compression_n: None,
+        peak_compression_t_s: None,
+        peak_compression_trunk_axis_n: None,
+    }
+}
+
+/// The diagnosis of a plan that did not solve, in its row: cause, words and suggested change.
+fn describe_failure(row: &mut SummaryRow, diagnosis: Option<&crate::plan::diagnosis::Diagnosis>) {
+    if let Some(d) = diagnosis {
+        row.cause = Some(d.cause.name().to_string());
+        row.diagnosis = Some(d.summary.clone());
+        row.suggested_change = d.change.as_ref().map(|c| c.words());
+    }
+}
+
+/// The L5/S1 peaks of a plan's motion (none without one) in its row.
+fn record_back(row: &mut SummaryRow, back: Option<crate::back::BackSummary>) {
+    if let Some(b) = back {
+        row.peak_compression_n = finite(b.peak_compression_n);
+        row.peak_compression_t_s = Some(b.peak_compression_t_s);
+        row.peak_compression_trunk_axis_n = finite(b.peak_compression_trunk_axis_n);
+    }
+}
+
+/// Puts a check's outcome (whether it passed, and the names of the checks that failed) or its
+/// error into `row`, with the time since `started`.
+fn record_check(row: &mut SummaryRow, checked: Result<(bool, Vec<String>)>, started: Instant) {
+    match checked {
+        Ok((pass, failing)) => {
+            row.check = if pass { "pass" } else { "fail" }.into();
+            row.failing_checks = failing;
         }
         Err(e) => {
             row.check = "error".into();
             row.error = Some(format!("check: {e}"));
         }
     }
-    row.check_time_s = check_started.elapsed().as_secs_f64();
-    row
+    row.check_time_s = started.elapsed().as_secs_f64();
 }
 
 /// [`run_task`] for a task with a `[step]` ([`crate::plan::step`]): both lifts planned and
@@ -310,48 +344,27 @@ fn run_step_task(t: &BatchTask, task: &Task, dir: &Path, options: &BatchOptions)
     let lifts: Vec<&Plan> = std::iter::once(&plan.before).chain(&plan.after).collect();
     let failed = plan.failed().map(|(_, p)| p);
     let peaks: Option<Vec<[f64; 5]>> = lifts.iter().map(|p| peak_utilisation(p)).collect();
-    let back = plan.back_summary();
-    let mut row = SummaryRow {
-        index: t.index,
-        id: t.id.clone(),
-        name: task.name.clone(),
-        status: plan.status().to_string(),
-        objective_s: finite(plan.objective()),
-        peak_utilisation: peaks
-            .map(|ps| std::array::from_fn(|j| ps.iter().map(|p| p[j]).fold(0.0, f64::max))),
-        check: "not_run".into(),
-        failing_checks: Vec::new(),
-        lifting_index: niosh.as_ref().ok().and_then(|r| finite(r.li)),
-        lifting_risk: niosh.as_ref().ok().map(|r| risk_name(r.risk()).to_string()),
+    let mut row = planned_row(
+        t,
+        task,
+        plan.status(),
+        plan.objective(),
+        &niosh,
         plan_time_s,
-        check_time_s: 0.0,
-        error: niosh.err().map(|e| format!("lifting index: {e}")),
-        fingerprint: t.fingerprint.clone(),
-        cause: failed
-            .and_then(|p| p.diagnosis.as_ref())
-            .map(|d| d.cause.name().to_string()),
-        diagnosis: failed
-            .and_then(|p| p.diagnosis.as_ref())
-            .map(|d| d.summary.clone()),
-        suggested_change: failed
-            .and_then(|p| p.diagnosis.as_ref())
-            .and_then(|d| d.change.as_ref())
-            .map(|c| c.words()),
-        between_frames: lifts
-            .iter()
-            .zip(PHASE_DIRS)
-            .flat_map(|(p, which)| {
-                p.between_frames
-                    .iter()
-                    .flat_map(move |b| b.passed.iter().map(move |c| format!("{which}:{}", c.name)))
-            })
-            .collect(),
-        peak_compression_n: back.as_ref().and_then(|b| finite(b.peak_compression_n)),
-        peak_compression_t_s: back.as_ref().map(|b| b.peak_compression_t_s),
-        peak_compression_trunk_axis_n: back
-            .as_ref()
-            .and_then(|b| finite(b.peak_compression_trunk_axis_n)),
-    };
+    );
+    row.peak_utilisation =
+        peaks.map(|ps| std::array::from_fn(|j| ps.iter().map(|p| p[j]).fold(0.0, f64::max)));
+    describe_failure(&mut row, failed.and_then(|p| p.diagnosis.as_ref()));
+    row.between_frames = lifts
+        .iter()
+        .zip(PHASE_DIRS)
+        .flat_map(|(p, which)| {
+            p.between_frames
+                .iter()
+                .flat_map(move |b| b.passed.iter().map(move |c| format!("{which}:{}", c.name)))
+        })
+        .collect();
+    record_back(&mut row, plan.back_summary());
     if !plan.is_solved() {
         if let Some(d) = plan.status_detail() {
             row.error.get_or_insert(d);
@@ -361,36 +374,19 @@ fn run_step_task(t: &BatchTask, task: &Task, dir: &Path, options: &BatchOptions)
     let check_started = Instant::now();
     let checked = read_step_plan(&dir.join("plan.json")).and_then(|file| {
         let file = file.ok_or_else(|| Error::Invalid("the step plan was not written".into()))?;
-        run_step_check(&file, None, &CheckOptions::default())
+        let report = run_step_check(&file, None, &CheckOptions::default())?;
+        let lifts = report.lifts.iter().zip(PHASE_DIRS).flat_map(|(r, which)| {
+            let failed = r.checks.iter().filter(|c| !c.pass);
+            failed.map(move |c| format!("{which}:{}", c.name))
+        });
+        let step = report
+            .step
+            .iter()
+            .filter(|c| !c.pass)
+            .map(|c| c.name.clone());
+        Ok((report.pass(), lifts.chain(step).collect()))
     });
-    match checked {
-        Ok(report) => {
-            row.check = if report.pass() { "pass" } else { "fail" }.into();
-            row.failing_checks = report
-                .lifts
-                .iter()
-                .zip(PHASE_DIRS)
-                .flat_map(|(r, which)| {
-                    r.checks
-                        .iter()
-                        .filter(|c| !c.pass)
-                        .map(move |c| format!("{which}:{}", c.name))
-                })
-                .chain(
-                    report
-                        .step
-                        .iter()
-                        .filter(|c| !c.pass)
-                        .map(|c| c.name.clone()),
-                )
-                .collect();
-        }
-        Err(e) => {
-            row.check = "error".into();
-            row.error = Some(format!("check: {e}"));
-        }
-    }
-    row.check_time_s = check_started.elapsed().as_secs_f64();
+    record_check(&mut row, checked, check_started);
     row
 }
 
