@@ -388,3 +388,88 @@ fn report_of_a_plan_with_a_measured_ground_reaction_shows_it() {
     assert!(page.contains("a note of the import"));
     let _ = std::fs::remove_dir_all(&work);
 }
+
+/// The page of a lift with a step (data/tasks/step/floor_to_shoulder.toml, checked for the
+/// report): Chromium builds it with its sections and the whole lift in the room, logs nothing,
+/// and its screenshot is not blank.
+#[test]
+fn report_of_a_lift_with_a_step_renders_in_chromium() {
+    use liftsim::app::step::run_step_report;
+    use liftsim::plan::step::{plan_step, read_step_plan, write_step_plan};
+    let work = std::env::temp_dir().join(format!("liftsim-step-report-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let task = liftsim::task::Task::from_file(&root.join("data/tasks/step/floor_to_shoulder.toml"))
+        .unwrap();
+    let plan = plan_step(&task, &PlanOptions::default()).unwrap();
+    assert!(plan.is_solved(), "{:?}", plan.status_detail());
+    let plan_dir = work.join("plan");
+    write_step_plan(&plan, &plan_dir).unwrap();
+    let file = read_step_plan(&plan_dir.join("plan.json"))
+        .unwrap()
+        .unwrap();
+    let out_dir = work.join("report");
+    let out = run_step_report(&file, true, &out_dir).unwrap();
+    assert!(out.contains("check: PASS"), "{out}");
+    let page = out_dir.join("report.html");
+    let url = format!("file://{}", page.display());
+    let (dom, err) = run_chromium(&url, &["--dump-dom"], &work);
+    for id in [
+        "step",
+        "step-words",
+        "step-lifts",
+        "room",
+        "filmstrip",
+        "step-path",
+        "step-check",
+        "step-check-table",
+    ] {
+        assert!(
+            dom.contains(&format!(r#"id="{id}""#)),
+            "Chromium's DOM has no #{id}"
+        );
+    }
+    // Both lifts checked and passed, and the step's own checks.
+    assert_eq!(
+        dom.matches(r#"<td class="pass">PASS</td>"#).count(),
+        2 + 3,
+        "{dom}"
+    );
+    assert!(
+        console_messages(&err).is_empty(),
+        "console: {:?}",
+        console_messages(&err)
+    );
+    let shot = work.join("step.png");
+    let (_, err) = run_chromium(
+        &url,
+        &[
+            &format!("--screenshot={}", shot.display()),
+            "--window-size=1200,1400",
+        ],
+        &work,
+    );
+    assert!(
+        console_messages(&err).is_empty(),
+        "console: {:?}",
+        console_messages(&err)
+    );
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&shot).expect("the screenshot was written"),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let px = &buf[..info.buffer_size()];
+    let non_white = px
+        .chunks(channels)
+        .filter(|p| p[0] < 235 || p[1] < 235 || p[2] < 235)
+        .count();
+    let count = (info.width * info.height) as usize;
+    assert!(
+        non_white * 33 > count,
+        "only {non_white} non-white pixels of {count}"
+    );
+    let _ = std::fs::remove_dir_all(&work);
+}
