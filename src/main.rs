@@ -22,7 +22,7 @@ use liftsim::check::{run_check, run_step_check, CheckOptions};
 use liftsim::export::build_scene;
 use liftsim::plan::files::write_plan;
 use liftsim::plan::planner::{plan_task, PlanOptions, SolverKind};
-use liftsim::plan::step::read_step_plan;
+use liftsim::plan::step::{read_step_plan, PHASE_DIRS};
 use liftsim::plan::suggest::suggest_changes;
 use liftsim::sim::playback::ContactSet;
 use liftsim::task::Task;
@@ -363,7 +363,17 @@ fn run(cli: Cli) -> Result<Outcome, Error> {
             } else {
                 ContactSet::All
             };
-            emit(&run_simulate(&plan, out.as_deref(), contacts)?)
+            match read_step_plan(&plan)? {
+                // A lift with a step: each lift simulated on its own stance, into its folder.
+                Some(step) => {
+                    for (k, (path, _, _)) in step.phases.iter().enumerate() {
+                        let dir = out.as_deref().map(|o| o.join(PHASE_DIRS[k]));
+                        emit(&format!("{}:\n", PHASE_DIRS[k]));
+                        emit(&run_simulate(path, dir.as_deref(), contacts)?);
+                    }
+                }
+                None => emit(&run_simulate(&plan, out.as_deref(), contacts)?),
+            }
         }
         Command::Check {
             plan,

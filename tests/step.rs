@@ -146,6 +146,13 @@ fn a_lift_to_shoulder_height_with_a_step_plans_passes_the_check_and_its_report_s
     assert_eq!(v["phases"].as_array().unwrap().len(), 2);
     assert_eq!(v["phases"][1]["stance_x_m"].as_f64(), Some(0.3));
 
+    // `simulate` plays each lift on its own stance, beside its plan.
+    let (code, stdout, stderr) = run(liftsim().arg("simulate").arg(out.join("plan.json")));
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    for f in ["before_step/sim.csv", "after_step/sim.csv"] {
+        assert!(out.join(f).is_file(), "{f}: {stdout}");
+    }
+
     // Both lifts pass the MuJoCo check on their own stances, and the step between them.
     let (code, stdout, stderr) = run(liftsim().arg("check").arg(out.join("plan.json")));
     assert_eq!(code, 0, "{stdout}\n{stderr}");
@@ -247,7 +254,7 @@ fn bad_steps_are_refused_in_words_with_exit_code_2() {
     // A step plan given where one lift's plan is needed says where its lifts are.
     let fake = dir.join("plan.json");
     std::fs::write(&fake, r#"{"format": "liftsim-step-plan-1"}"#).unwrap();
-    let (code, _, stderr) = run(liftsim().arg("simulate").arg(&fake));
+    let (code, _, stderr) = run(liftsim().arg("compare").arg(&fake).arg(&fake));
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("before_step/plan.json"), "{stderr}");
     std::fs::remove_dir_all(&dir).unwrap();
