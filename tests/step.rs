@@ -139,6 +139,23 @@ fn a_lift_to_shoulder_height_with_a_step_plans_passes_the_check_and_its_report_s
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    // The whole lift in one table: both lifts' frames at their times, with the stance.
+    let csv = std::fs::read_to_string(out.join("plan.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("t_s,lift,stance_x_m,q_ankle_rad,"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let t: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert!(t.windows(2).all(|w| w[1] > w[0]), "times increase");
+    assert!((t.last().unwrap() - 2.8).abs() < 1e-6, "{:?}", t.last());
+    for (lift, stance) in [("before_step", "0.000000"), ("after_step", "0.300000")] {
+        assert!(
+            rows.iter().any(|r| r[1] == lift && r[2] == stance),
+            "{lift}"
+        );
+    }
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
     assert_eq!(v["format"], "liftsim-step-plan-1");

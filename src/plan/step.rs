@@ -363,12 +363,58 @@ pub fn write_step_plan(plan: &StepPlan, dir: &Path) -> Result<Vec<PathBuf>> {
             std::fs::remove_dir_all(&stale).map_err(|e| Error::io(&stale, e))?;
         }
     }
+    if plan.after.is_some() {
+        let path = dir.join("plan.csv");
+        write_atomic(&path, step_plan_csv(plan).as_bytes())?;
+        files.push(path);
+    } else {
+        let stale = dir.join("plan.csv");
+        if stale.exists() {
+            std::fs::remove_file(&stale).map_err(|e| Error::io(&stale, e))?;
+        }
+    }
     let text = serde_json::to_string_pretty(&step_plan_json(plan)?)
         .map_err(|e| Error::Export(format!("plan.json: {e}")))?;
     let path = dir.join("plan.json");
     write_atomic(&path, text.as_bytes())?;
     files.push(path);
     Ok(files)
+}
+
+/// The whole lift's frames in one table: each lift's `plan.csv` rows
+/// ([`crate::plan::files::plan_csv`]) at their time in the whole lift (`t_s`), with the lift's
+/// folder (`lift`) and the ankle's forward move from where it stood at t = 0 (`stance_x_m`,
+/// m); the other `_x_m` columns stay measured from the ankle where it stands then. The step
+/// has no rows: it is taken at rest between the two lifts' end and start frames.
+pub fn step_plan_csv(plan: &StepPlan) -> String {
+    let lifts = std::iter::once((PHASE_DIRS[0], &plan.before, 0.0, 0.0)).chain(
+        plan.after.iter().map(|a| {
+            (
+                PHASE_DIRS[1],
+                a,
+                plan.phases.resumes_at_s,
+                plan.phases.length_m,
+            )
+        }),
+    );
+    let mut out = String::new();
+    for (k, (dir, lift, starts, stance)) in lifts.enumerate() {
+        let csv = crate::plan::files::plan_csv(lift);
+        let mut lines = csv.lines();
+        let header = lines.next().unwrap_or_default();
+        if k == 0 {
+            let rest = header.split_once(',').map_or("", |(_, r)| r);
+            out.push_str(&format!("t_s,lift,stance_x_m,{rest}\n"));
+        }
+        for line in lines {
+            let Some((t, rest)) = line.split_once(',') else {
+                continue;
+            };
+            let t: f64 = t.parse().unwrap_or(f64::NAN);
+            out.push_str(&format!("{:.6},{dir},{stance:.6},{rest}\n", starts + t));
+        }
+    }
+    out
 }
 
 /// A step plan's `plan.json` as read back: where its lifts are.
