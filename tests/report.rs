@@ -93,6 +93,38 @@ fn console_messages(stderr: &str) -> Vec<&str> {
         .collect()
 }
 
+/// Takes a screenshot of `url` at `width` x `height` px (no console message while it renders)
+/// and returns its pixels as RGB triples.
+fn screenshot_rgb(url: &str, width: u32, height: u32, work: &Path) -> Vec<[u8; 3]> {
+    let shot = work.join(format!("shot-{width}x{height}.png"));
+    let (_, err) = run_chromium(
+        url,
+        &[
+            &format!("--screenshot={}", shot.display()),
+            &format!("--window-size={width},{height}"),
+        ],
+        work,
+    );
+    assert!(
+        console_messages(&err).is_empty(),
+        "console: {:?}",
+        console_messages(&err)
+    );
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(&shot).expect("the screenshot was written"),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (width, height));
+    let channels = info.color_type.samples();
+    assert!(channels >= 3, "{:?}", info.color_type);
+    buf[..info.buffer_size()]
+        .chunks(channels)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
 fn expected_ids() -> Vec<String> {
     let mut ids: Vec<String> = [
         "task",
@@ -236,34 +268,11 @@ fn report_of_the_default_task_renders_in_chromium() {
     );
 
     // The screenshot is not blank: many non-white pixels, and the planned blue among them.
-    let shot = work.join("report.png");
-    let (_, err) = run_chromium(
-        &url,
-        &[
-            &format!("--screenshot={}", shot.display()),
-            "--window-size=1200,3000",
-        ],
-        &work,
-    );
-    assert!(
-        console_messages(&err).is_empty(),
-        "console: {:?}",
-        console_messages(&err)
-    );
-    let decoder = png::Decoder::new(std::io::BufReader::new(
-        std::fs::File::open(&shot).expect("the screenshot was written"),
-    ));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), (1200, 3000));
-    let channels = info.color_type.samples();
-    assert!(channels >= 3, "{:?}", info.color_type);
-    let px = &buf[..info.buffer_size()];
+    let px = screenshot_rgb(&url, 1200, 3000, &work);
     let (mut non_white, mut blue) = (0usize, 0usize);
     let mut sum = 0.0;
     let mut sum2 = 0.0;
-    for p in px.chunks(channels) {
+    for p in &px {
         let (r, g, b) = (p[0] as i32, p[1] as i32, p[2] as i32);
         if r < 235 || g < 235 || b < 235 {
             non_white += 1;
@@ -276,7 +285,7 @@ fn report_of_the_default_task_renders_in_chromium() {
         sum += l;
         sum2 += l * l;
     }
-    let count = (info.width * info.height) as f64;
+    let count = px.len() as f64;
     let variance = sum2 / count - (sum / count).powi(2);
     assert!(
         non_white as f64 > 0.03 * count,
@@ -440,33 +449,9 @@ fn report_of_a_lift_with_a_step_renders_in_chromium() {
         "console: {:?}",
         console_messages(&err)
     );
-    let shot = work.join("step.png");
-    let (_, err) = run_chromium(
-        &url,
-        &[
-            &format!("--screenshot={}", shot.display()),
-            "--window-size=1200,1400",
-        ],
-        &work,
-    );
-    assert!(
-        console_messages(&err).is_empty(),
-        "console: {:?}",
-        console_messages(&err)
-    );
-    let decoder = png::Decoder::new(std::io::BufReader::new(
-        std::fs::File::open(&shot).expect("the screenshot was written"),
-    ));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    let channels = info.color_type.samples();
-    let px = &buf[..info.buffer_size()];
-    let non_white = px
-        .chunks(channels)
-        .filter(|p| p[0] < 235 || p[1] < 235 || p[2] < 235)
-        .count();
-    let count = (info.width * info.height) as usize;
+    let px = screenshot_rgb(&url, 1200, 1400, &work);
+    let non_white = px.iter().filter(|p| p.iter().any(|&c| c < 235)).count();
+    let count = px.len();
     assert!(
         non_white * 33 > count,
         "only {non_white} non-white pixels of {count}"
