@@ -18,7 +18,7 @@ use crate::plan::read::read_plan;
 use crate::report::{CheckTable, PlanMeta, ReportData, SimTrace};
 use crate::sim::playback::{simulate_plan, write_simulation};
 
-fn plan_dir(plan_path: &Path) -> PathBuf {
+pub(crate) fn plan_dir(plan_path: &Path) -> PathBuf {
     plan_path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -31,7 +31,7 @@ fn modified(p: &Path) -> Option<SystemTime> {
 
 /// A result file beside the plan, if it exists and is no older than the plan; otherwise why
 /// not (as a note for the page), or nothing when it is simply absent.
-fn fresh_beside(plan_path: &Path, name: &str) -> (Option<PathBuf>, Option<String>) {
+pub(crate) fn fresh_beside(plan_path: &Path, name: &str) -> (Option<PathBuf>, Option<String>) {
     let p = plan_dir(plan_path).join(name);
     if !p.is_file() {
         return (None, None);

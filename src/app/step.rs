@@ -9,14 +9,17 @@ use serde_json::Value;
 
 use crate::app::diagnosis_text::diagnosis_lines;
 use crate::app::niosh_report::niosh_line;
+use crate::app::report::{fresh_beside, plan_dir};
 use crate::check::{run_step_check, Check, CheckOptions};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::write_atomic;
 use crate::plan::planner::PlanOptions;
+use crate::plan::read::read_plan;
 use crate::plan::step::{
     plan_step, suggest_step_changes, write_step_plan, StepPlanFile, PHASE_DIRS,
 };
 use crate::report::step::{step_page, StepLift};
+use crate::sim::playback::{simulate_plan, write_simulation};
 use crate::task::Task;
 
 /// Plans a task with a `[step]` into `out` and returns the lines to print and whether it
@@ -118,23 +121,35 @@ pub fn run_step_plan(
 }
 
 /// Builds the report of a lift with a step into `out_dir`: each lift's own page in
-/// [`PHASE_DIRS`] ([`crate::app::report::run_report`]; with `check`, each lift simulated and
-/// checked, and the step checked), and the step's page, `out_dir/report.html`. Returns the
-/// lines to print, ending with `Report: DIR/report.html`.
+/// [`PHASE_DIRS`] ([`crate::app::report::run_report`]), and the step's page,
+/// `out_dir/report.html`. With `check`, the step is checked first ([`run_step_check`]: each
+/// lift once, and the step) and each lift simulated, their files written beside the plans,
+/// where the pages find them. Returns the lines to print, ending with `Report: DIR/report.html`.
 pub fn run_step_report(file: &StepPlanFile, check: bool, out_dir: &Path) -> Result<String> {
     let mut out = String::new();
-    for (k, (path, _, _)) in file.phases.iter().enumerate() {
-        let dir = out_dir.join(PHASE_DIRS[k]);
-        for line in crate::app::report::run_report(path, check, &dir)?.lines() {
-            let _ = writeln!(out, "{}: {line}", PHASE_DIRS[k]);
-        }
-    }
     let step_checks = if check {
-        Some(run_step_check(file, None, &CheckOptions::default())?.step)
+        let report = run_step_check(file, None, &CheckOptions::default())?;
+        let _ = writeln!(
+            out,
+            "check: {} ({})",
+            if report.pass() { "PASS" } else { "FAIL" },
+            file.path.with_file_name("check.json").display()
+        );
+        for (path, _, _) in &file.phases {
+            let plan = read_plan(path)?;
+            write_simulation(&simulate_plan(&plan)?, &plan_dir(path))?;
+        }
+        Some(report.step)
     } else {
         read_step_checks(file)
     };
-    // Each lift's simulation and check, written beside its plan by the pages above or before.
+    for (k, (path, _, _)) in file.phases.iter().enumerate() {
+        let dir = out_dir.join(PHASE_DIRS[k]);
+        for line in crate::app::report::run_report(path, false, &dir)?.lines() {
+            let _ = writeln!(out, "{}: {line}", PHASE_DIRS[k]);
+        }
+    }
+    // Each lift's simulation and check, written beside its plan above or before.
     let data = file
         .phases
         .iter()
@@ -149,46 +164,23 @@ pub fn run_step_report(file: &StepPlanFile, check: bool, out_dir: &Path) -> Resu
             stance_x_m: *stance,
         })
         .collect();
-    let task = read_step_task(file)?;
-    let model = crate::plan::limits::task_model(&task)?;
+    let task = &file.task;
+    let model = crate::plan::limits::task_model(task)?;
     let room = Task {
         step: None,
         ..task.clone()
     };
     let surfaces = crate::export::Scene::from_task(model, &room).surfaces;
-    let page = step_page(file, &task, &lifts, &surfaces, step_checks.as_deref());
+    let page = step_page(file, task, &lifts, &surfaces, step_checks.as_deref());
     let path = out_dir.join("report.html");
     write_atomic(&path, page.as_bytes())?;
     let _ = writeln!(out, "Report: {}", path.display());
     Ok(out)
 }
 
-/// The whole task (with its `[step]`) of a step plan.
-fn read_step_task(file: &StepPlanFile) -> Result<Task> {
-    let text = std::fs::read_to_string(&file.path).map_err(|e| Error::io(&file.path, e))?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| Error::BadFile {
-        path: file.path.clone(),
-        message: format!("not valid JSON: {e}"),
-    })?;
-    serde_json::from_value(v.get("task").cloned().unwrap_or(Value::Null)).map_err(|e| {
-        Error::BadFile {
-            path: file.path.clone(),
-            message: format!("field `task`: {e}; write the step plan again with `liftsim plan`"),
-        }
-    })
-}
-
-/// The step's checks from a `check.json` beside the step plan written after it, if any.
+/// The step's checks from a `check.json` beside the step plan, no older than it, if any.
 fn read_step_checks(file: &StepPlanFile) -> Option<Vec<Check>> {
-    let dir = file.path.parent().unwrap_or(Path::new("."));
-    let check_path = dir.join("check.json");
-    let newer = |a: &Path, b: &Path| {
-        let m = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-        matches!((m(a), m(b)), (Some(x), Some(y)) if x >= y)
-    };
-    if !newer(&check_path, &file.path) {
-        return None;
-    }
+    let check_path = fresh_beside(&file.path, "check.json").0?;
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&check_path).ok()?).ok()?;
     v.get("step_checks")?
         .as_array()?

@@ -43,6 +43,25 @@ pub struct Check {
 }
 
 impl Check {
+    /// The check as one row of the terminal table (name, value, bound, limit, unit, verdict,
+    /// where and when), ending with a newline.
+    pub fn row(&self) -> String {
+        let op = match self.bound {
+            Bound::Upper => "<=",
+            Bound::Lower => ">=",
+        };
+        format!(
+            "  {:<28} {:>12} {:>2} {:>11} {:<6} {:<5} {}\n",
+            self.name,
+            fmt(self.value),
+            op,
+            fmt(self.limit),
+            self.unit,
+            if self.pass { "pass" } else { "FAIL" },
+            self.detail
+        )
+    }
+
     /// A check that passes when `value <= limit` (a non-finite value fails).
     pub fn upper(name: &str, value: f64, limit: f64, unit: &str, detail: String) -> Check {
         Check {
@@ -186,21 +205,7 @@ impl CheckReport {
             "check", "value", "limit", "unit", "pass"
         );
         for c in &self.checks {
-            let op = match c.bound {
-                Bound::Upper => "<=",
-                Bound::Lower => ">=",
-            };
-            let _ = writeln!(
-                s,
-                "  {:<28} {:>12} {:>2} {:>11} {:<6} {:<5} {}",
-                c.name,
-                fmt(c.value),
-                op,
-                fmt(c.limit),
-                c.unit,
-                if c.pass { "pass" } else { "FAIL" },
-                c.detail
-            );
+            s.push_str(&c.row());
         }
         let _ = writeln!(
             s,

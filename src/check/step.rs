@@ -65,21 +65,7 @@ impl StepCheckReport {
         }
         let _ = writeln!(s, "\nthe step:");
         for c in &self.step {
-            let _ = writeln!(
-                s,
-                "  {:<28} {:>12.4} {} {:>10.4} {:<6} {}  {}",
-                c.name,
-                c.value,
-                if matches!(c.bound, crate::check::report::Bound::Upper) {
-                    "<="
-                } else {
-                    ">="
-                },
-                c.limit,
-                c.unit,
-                if c.pass { "pass" } else { "FAIL" },
-                c.detail
-            );
+            s.push_str(&c.row());
         }
         s
     }

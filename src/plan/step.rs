@@ -422,6 +422,8 @@ pub fn step_plan_csv(plan: &StepPlan) -> String {
 pub struct StepPlanFile {
     /// The file read.
     pub path: PathBuf,
+    /// The whole task, with its `[step]`.
+    pub task: Task,
     /// Its status (`solved` or the failed lift's).
     pub status: String,
     /// The step's words.
@@ -470,8 +472,11 @@ pub fn read_step_plan(path: &Path) -> Result<Option<StepPlanFile>> {
             num(p, "stance_x_m").ok_or_else(|| bad("a phase lacks `stance_x_m`"))?,
         ));
     }
+    let task = serde_json::from_value(v.get("task").cloned().unwrap_or(Value::Null))
+        .map_err(|e| bad(&format!("field `task`: {e}")))?;
     Ok(Some(StepPlanFile {
         path: path.to_path_buf(),
+        task,
         status: v
             .get("status")
             .and_then(Value::as_str)
