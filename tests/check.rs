@@ -157,3 +157,53 @@ fn a_light_box_held_on_straight_arms_is_tracked_without_chatter() {
         .unwrap();
     assert!(share.value < 0.035, "{}", report.table());
 }
+
+/// A consistent free-style lift onto a waist-high table, 2 s long, tracks in MuJoCo with
+/// little feedback: the tracking PD holds the ankle's angle from the floor, as the plan's flat
+/// foot has it. Held to the simulated foot, which rocks on its soft contacts with the ankle's
+/// torque, the standing body tilted with the foot, and this lift drew 27 % of its ankle torque
+/// and 3.6 % in all from the feedback, failing `tracking.feedback_share` (limit 3.5 %).
+#[test]
+fn a_long_free_style_lift_to_a_waist_high_table_tracks_with_little_feedback() {
+    let json = r#"{"name": "floor to a waist-high table, 2 s", "duration_s": 2.0, "frames": 60,
+        "subject": {"stature_m": 1.78, "mass_kg": 78.0, "sex": "male", "age_group": "18-25"},
+        "container": {"length_m": 0.40, "width_m": 0.30, "height_m": 0.25, "mass_kg": 5.0},
+        "origin": {"surface_height_m": 0.0, "distance_m": 0.5},
+        "destination": {"surface_height_m": 0.95, "distance_m": 0.65}}"#;
+    let task: Task = serde_json::from_str(json).unwrap();
+    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
+    assert!(plan.is_solved(), "{:?}", plan.status_detail);
+    let dir = temp_dir("waist");
+    write_plan(&plan, &dir).unwrap();
+    let input = read_plan(&dir.join("plan.json")).unwrap();
+    let report = liftsim::check::check_plan(
+        &input,
+        &liftsim::check::Tolerances::default(),
+        &liftsim::check::CheckOptions::default(),
+    )
+    .unwrap();
+    assert!(report.pass(), "{}", report.table());
+    let value = |name: &str| {
+        report
+            .checks
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.value)
+            .unwrap()
+    };
+    // A consistent plan draws well under 1 % (0.5 % here), a fault of 20 % in one joint's
+    // torques 2 % or more.
+    assert!(
+        value("tracking.feedback_share") < 0.01,
+        "{}",
+        report.table()
+    );
+    let ankle_share = report.per_joint[0].1.feedback_share;
+    assert!(
+        ankle_share < 0.05,
+        "ankle {ankle_share}\n{}",
+        report.table()
+    );
+    // The centre of pressure realized is the plan's to within millimetres.
+    assert!(value("balance.cop_vs_plan") < 0.005, "{}", report.table());
+}

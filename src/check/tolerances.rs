@@ -27,8 +27,8 @@ pub struct Tolerances {
     /// Largest |angle error| of any joint at any time [deg]. Good: 0.34 deg.
     pub tracking_max_deg: f64,
     /// Feedback share over all joints: RMS feedback torque / RMS planned torque [-]. Good:
-    /// 0.016; fault: 0.077 (a knee's torques x 0.8); the container 30 % heavier, a hip's
-    /// torques x 1.2 and a 5 % time shift give more.
+    /// 0.002 (the shipped plans; 0.005 for a 2 s lift to a waist-high table); faults: 0.020
+    /// (the default's knee torques x 0.8), 0.16 (its hip torques x 1.2).
     pub feedback_share: f64,
     /// Largest difference between the simulated centre of pressure (from the heel and toe
     /// normal forces) and the plan's `cop_x`, the nearest planned value within 10 ms (the

@@ -403,6 +403,13 @@ impl Engine {
         Some(std::array::from_fn(|k| self.data.qpos()[adr[k].0]))
     }
 
+    /// The free foot's root velocities (`root_x`, `root_z` [m/s], `root_pitch` [rad/s]), or
+    /// `None` for a model without root joints.
+    pub fn root_velocity(&self) -> Option<[f64; 3]> {
+        let adr = self.root_adr?;
+        Some(std::array::from_fn(|k| self.data.qvel()[adr[k].1]))
+    }
+
     /// Sets the root joints' velocities (`root_x`, `root_z` [m/s], `root_pitch` [rad/s]); does
     /// nothing for a model without root joints.
     pub fn set_root_velocity(&mut self, v: &[f64; 3]) {

@@ -30,7 +30,9 @@
 //!
 //! **Two runs.** (a) Open loop: controls = planned torques; for each joint the first time
 //! |q_sim - q_plan| exceeds 5 degrees. (b) Tracking: planned torques plus a weak joint-space PD
-//! on (q_plan(t), qd_plan(t)) with the gains of [`PdGains::weak`]; per joint the RMS and
+//! on (q_plan(t), qd_plan(t)) with the gains of [`PdGains::weak`], the ankle's angle measured
+//! from the floor (the ankle's plus the free foot's pitch, as the plan's flat foot has it); per
+//! joint the RMS and
 //! largest angle error (and when), and the feedback share (RMS feedback torque / RMS planned
 //! torque). Controls are clamped to the motors' ranges (the joints' peak strengths), and the
 //! applied, clamped value is what is recorded.
@@ -528,8 +530,9 @@ fn run(
         let tau_feedback: [f64; JOINT_COUNT] = match gains {
             Some(g) => {
                 let qd_plan = track.qd(t);
+                let (q_fb, qd_fb) = world_shank(e, q, qd);
                 std::array::from_fn(|j| {
-                    g.kp[j] * (q_plan[j] - q[j]) + g.kd[j] * (qd_plan[j] - qd[j])
+                    g.kp[j] * (q_plan[j] - q_fb[j]) + g.kd[j] * (qd_plan[j] - qd_fb[j])
                 })
             }
             None => [0.0; JOINT_COUNT],
@@ -597,6 +600,30 @@ fn run(
         diverged_at_s,
         other_contacts,
     }
+}
+
+/// The angles and rates the tracking PD compares with the plan's [rad, rad/s]: the joints', with
+/// the ankle's measured from the floor rather than from the foot (the ankle's plus the free
+/// foot's pitch, about the same axis). The plan's foot lies flat, so its ankle angle is the
+/// shank's inclination in the world, which gravity acts on; on its soft contacts the
+/// simulated foot rocks by tenths of a degree with the ankle's torque, and a PD that held the
+/// ankle to the foot would tilt the whole body by as much. Standing, gravity takes nearly as
+/// much stiffness from the ankle (about 750 N m/rad for the default subject) as its PD gives
+/// (about 1,000), so that tilt drew a tracking torque several times its own gravity moment: a
+/// consistent 2 s free-style lift onto a waist-high table drew 27 % of its ankle torque from
+/// the feedback and failed the check.
+fn world_shank(
+    e: &Engine,
+    q: [f64; JOINT_COUNT],
+    qd: [f64; JOINT_COUNT],
+) -> ([f64; JOINT_COUNT], [f64; JOINT_COUNT]) {
+    let (mut q, mut qd) = (q, qd);
+    if let (Some(pose), Some(rate)) = (e.root_pose(), e.root_velocity()) {
+        let a = JointId::Ankle.index();
+        q[a] += pose[2];
+        qd[a] += rate[2];
+    }
+    (q, qd)
 }
 
 fn tracking_result(pass: Pass) -> TrackingResult {
