@@ -155,7 +155,11 @@ fn a_light_box_held_on_straight_arms_is_tracked_without_chatter() {
         .iter()
         .find(|c| c.name == "tracking.feedback_share")
         .unwrap();
-    assert!(share.value < 0.035, "{}", report.table());
+    assert!(
+        share.value < liftsim::check::Tolerances::default().feedback_share,
+        "{}",
+        report.table()
+    );
 }
 
 /// A consistent free-style lift onto a waist-high table, 2 s long, tracks in MuJoCo with

@@ -112,14 +112,14 @@ fn faults_of(task: &str, plan: &PlanInput, dir: &Path) -> Vec<Fault> {
             caught_by: &["dynamics.mj_inverse", "tracking.feedback_share"],
             contact: &[],
         },
-        // The whole lift's feedback share cannot see this fault where the knee carries a
-        // small part of the torque (a semi-squat's hip carries most of it): the knee's own share
-        // must rise instead (below).
+        // The knee carries a small part of the torque (a semi-squat's hip carries most of
+        // it), so the whole lift's feedback share rises only to about 2 %; the knee's own
+        // share must rise as well (below).
         Fault {
             name: format!("{task}: knee torque x 0.8"),
             plan: scaled_torque(plan, 1, 0.8),
             options: plain,
-            caught_by: &["dynamics.mj_inverse"],
+            caught_by: &["dynamics.mj_inverse", "tracking.feedback_share"],
             contact: &[],
         },
         Fault {

@@ -27,8 +27,11 @@ pub struct Tolerances {
     /// Largest |angle error| of any joint at any time [deg]. Good: 0.34 deg.
     pub tracking_max_deg: f64,
     /// Feedback share over all joints: RMS feedback torque / RMS planned torque [-]. Good:
-    /// 0.002 (the shipped plans; 0.005 for a 2 s lift to a waist-high table); faults: 0.020
-    /// (the default's knee torques x 0.8), 0.16 (its hip torques x 1.2).
+    /// 0.002 (the shipped plans; at most 0.0062 over the 860 passing plans of the 1,000-task
+    /// study); faults: 0.020 (the default's knee torques x 0.8), 0.16 (its hip torques x
+    /// 1.2). The limit, 0.012, lies between them (about twice the worst good plan, 0.6 x the
+    /// mildest fault); it was 0.035 while the tracking held the ankle to the rocking foot and
+    /// good plans drew up to 0.027.
     pub feedback_share: f64,
     /// Largest difference between the simulated centre of pressure (from the heel and toe
     /// normal forces) and the plan's `cop_x`, the nearest planned value within 10 ms (the
@@ -101,7 +104,7 @@ impl Default for Tolerances {
         Tolerances {
             tracking_rms_deg: 1.0,
             tracking_max_deg: 2.0,
-            feedback_share: 0.035,
+            feedback_share: 0.012,
             cop_m: 0.03,
             support_margin_m: 0.015,
             foot_force_n: 20.0,
