@@ -211,3 +211,53 @@ fn a_long_free_style_lift_to_a_waist_high_table_tracks_with_little_feedback() {
     // The centre of pressure realized is the plan's to within millimetres.
     assert!(value("balance.cop_vs_plan") < 0.005, "{}", report.table());
 }
+
+/// A solved motion may not take the box back down onto the floor it has just left. The start
+/// posture holds this box 10 mm up (within the hands' 1 cm tolerance on the grip); the search
+/// found a motion that lowered it again to 1.6 mm over the floor 55 ms after lift-off, which
+/// the lift-off window allowed, and in MuJoCo the box met the floor with 263 N, the heel lifted
+/// and six checks failed. The planner now holds such a motion at the start height less 1 mm.
+#[test]
+fn the_box_does_not_sink_back_onto_the_floor_it_has_left() {
+    let json = r#"{"name": "study line-00784", "duration_s": 1.6, "frames": 30,
+        "subject": {"stature_m": 1.612, "mass_kg": 119.2, "sex": "female",
+            "age_group": "18-25", "anthropometry": "winter2009"},
+        "container": {"length_m": 0.61, "width_m": 0.3, "height_m": 0.3, "mass_kg": 5.0,
+            "grip": "top_edges"},
+        "origin": {"surface_height_m": 0.0, "distance_m": 0.38},
+        "destination": {"surface_height_m": 1.2, "distance_m": 0.75}}"#;
+    let task: Task = serde_json::from_str(json).unwrap();
+    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
+    assert!(plan.is_solved(), "{:?}", plan.status_detail);
+    let dir = temp_dir("resting");
+    write_plan(&plan, &dir).unwrap();
+    let input = read_plan(&dir.join("plan.json")).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    let z: Vec<(f64, f64)> = json["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            (
+                f["t"].as_f64().unwrap(),
+                f["container"][1].as_f64().expect("the box's centre height"),
+            )
+        })
+        .collect();
+    let z0 = z[0].1;
+    for (t, zk) in z.iter().filter(|(t, _)| *t <= 0.1 * 1.6) {
+        assert!(
+            *zk >= z0 - 0.001 - 1e-6,
+            "at t = {t:.3} s the box's centre is {:.1} mm below its start",
+            1e3 * (z0 - zk)
+        );
+    }
+    let report = liftsim::check::check_plan(
+        &input,
+        &liftsim::check::Tolerances::default(),
+        &liftsim::check::CheckOptions::default(),
+    )
+    .unwrap();
+    assert!(report.pass(), "{}", report.table());
+}

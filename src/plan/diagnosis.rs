@@ -278,6 +278,27 @@ fn clearance_words(
             mm(-need)
         );
     }
+    // A need below the carried box's clearance is a resting window's: the box held above its
+    // surface by the start or end posture may not sink back below that height (less 1 mm).
+    let carried = crate::plan::problem::ProblemSettings::default().clearance_m;
+    if gap >= 0.0 && need < carried - 1e-6 {
+        let at_start = other.starts_with("origin")
+            || (!other.starts_with("destination") && duration_s.is_some_and(|d| t < 0.5 * d));
+        let (moment, posture) = if at_start {
+            ("after it is lifted off", "start")
+        } else {
+            ("before it is set down", "end")
+        };
+        return format!(
+            "{what} would come down to {:.1} mm over the {other} at t = {t:.2} s, {moment}: \
+             {:.1} mm below the {:.1} mm at which the {posture} posture holds it, less the \
+             1.0 mm a resting contact allows, so it would strike the surface it rests on; give \
+             the lift more time (duration_s)",
+            1000.0 * gap,
+            1000.0 * short,
+            1000.0 * (need + crate::plan::problem::RESTING_CONTACT_TOLERANCE_M)
+        );
+    }
     if gap < 0.0 {
         format!(
             "{what} would pass {:.3} m into the {other} at t = {t:.2} s ({short:.3} m short of \
@@ -405,6 +426,33 @@ pub(crate) fn broken_limit(c: &ConstraintReport, frames: &[FrameValues]) -> Brok
 #[cfg(test)]
 mod clearance_words_tests {
     use super::clearance_words;
+
+    #[test]
+    fn a_box_sinking_back_toward_the_surface_it_left_says_so_in_millimetres() {
+        // The start posture holds the box 10 mm up: it may come down to 9 mm, not to 4 mm.
+        let w = clearance_words("the box", "floor", 0.004, 0.009, 0.06, Some(1.6));
+        assert!(w.contains("come down to 4.0 mm over the floor"), "{w}");
+        assert!(w.contains("after it is lifted off"), "{w}");
+        assert!(
+            w.contains("5.0 mm below the 10.0 mm at which the start posture"),
+            "{w}"
+        );
+        let w = clearance_words(
+            "the box",
+            "destination surface",
+            0.002,
+            0.004,
+            1.55,
+            Some(1.6),
+        );
+        assert!(
+            w.contains("before it is set down") && w.contains("end posture"),
+            "{w}"
+        );
+        // A carried box's clearance keeps its words.
+        let w = clearance_words("the box", "floor", 0.01, 0.02, 0.8, Some(1.6));
+        assert!(w.contains("within 0.010 m of the floor"), "{w}");
+    }
 
     #[test]
     fn a_resting_contact_says_how_far_the_box_is_pressed_in_beyond_what_is_allowed() {

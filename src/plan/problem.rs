@@ -85,6 +85,12 @@ pub struct ProblemSettings {
     /// Weight of the box's squared jerk in the objective [-]: per frame, the container
     /// centre's jerk over [`BOX_JERK_SCALE_M_S3`], squared; 0 is the paper's objective alone.
     pub box_jerk_weight: f64,
+    /// Whether, in the lift-off and set-down windows, the box may come down no lower than the
+    /// start or end posture holds it over its surface, less [`RESTING_CONTACT_TOLERANCE_M`]
+    /// (default false: it may touch the surface anywhere in the windows). The planner holds
+    /// it where a solved motion would otherwise sink back onto the surface it has left
+    /// (`plan::strategy::resting`).
+    pub hold_resting_height: bool,
     /// The largest L5/S1 compression [N] (single-extensor model with abdominal pressure),
     /// held at every frame as the family `back.compression`; `None` (default): not limited.
     pub back_compression_n: Option<f64>,
@@ -128,6 +134,7 @@ impl Default for ProblemSettings {
             discomfort_weight: DEFAULT_DISCOMFORT_WEIGHT,
             box_jerk_weight: DEFAULT_BOX_JERK_WEIGHT,
             back_compression_n: None,
+            hold_resting_height: false,
         }
     }
 }
@@ -223,6 +230,10 @@ pub struct LiftProblem<'a> {
     /// [m]: [`RESTING_FOOT_CLEARANCE_M`], or less where the task rests the box nearer the feet
     /// (its gap at the start or end posture, less 1 mm).
     foot_clearance_m: [f64; 2],
+    /// The box's gap from the surface it rests on, at the start posture and at the end posture
+    /// [m] (0 where it rests on none; never below 0): in the lift-off and set-down windows the
+    /// box may come down to that height less [`RESTING_CONTACT_TOLERANCE_M`], not lower.
+    resting_gap_m: [f64; 2],
     /// The box's prescribed pitch at each frame (a measured motion's, see
     /// [`LiftProblem::with_held_pitch`]); empty: level at every frame, as planned.
     held_pitch: Vec<BoxPitch>,
@@ -375,6 +386,40 @@ fn resting_foot_clearance(
         .fold(RESTING_FOOT_CLEARANCE_M, f64::min)
 }
 
+/// The gap [m] of the box held in posture `q` [rad] from the surface it rests on at the start
+/// (`start`) or at the end: its lowest point over the floor, or its gap from a table's slab
+/// while level; 0 where it rests on no surface or is pressed into it. A predicted posture
+/// holds the box up to a centimetre above its surface (`posture::GRIP_TOLERANCE_M`): after
+/// leaving it the box may not sink back below that height and strike it, as a plan did in a
+/// 1,000-task study (8 mm back down 55 ms after lift-off; in MuJoCo the box met the floor
+/// with 263 N and the heel lifted).
+fn resting_gap(
+    model: &BodyModel,
+    load: &HeldLoad,
+    container: &Container,
+    surfaces: &[Surface],
+    start: bool,
+    q: &[f64; JOINT_COUNT],
+) -> f64 {
+    let Some(surface) = surfaces.iter().find(|s| s.rests_at_start == Some(start)) else {
+        return 0.0;
+    };
+    let (centre, pitch) = crate::dynamics::ChainState::at_rest(model, q).container_pose(load);
+    let (hw, hh) = (0.5 * container.width_m, 0.5 * container.height_m);
+    let gap = match &surface.slab {
+        None => BoxPose::new(V2::constant(centre.x, centre.y), pitch, hw, hh)
+            .outline()
+            .iter()
+            .map(|p| p.z - surface.floor_top_m)
+            .fold(f64::INFINITY, f64::min),
+        Some(slab) if load.keep_level && load.held_pitch.angle_rad == 0.0 => {
+            level_box_slab_gap(V2::constant(centre.x, centre.y), hw, hh, slab)
+        }
+        Some(_) => 0.0,
+    };
+    gap.max(0.0)
+}
+
 /// The heel or toe clearance a resting box keeps when its gap from them is `gap_m` [m]:
 /// [`RESTING_FOOT_CLEARANCE_M`], or the gap less 1 mm where that is smaller (never below 0).
 pub fn resting_foot_clearance_for_gap(gap_m: f64) -> f64 {
@@ -401,6 +446,7 @@ impl<'a> LiftProblem<'a> {
         surfaces: Vec<Surface>,
         settings: ProblemSettings,
     ) -> LiftProblem<'a> {
+        let surfaces_copy = surfaces.clone();
         let times = frame_times(basis.duration_s(), frames);
         let dt = basis.duration_s() / (frames - 1) as f64;
         let weights = (0..frames)
@@ -434,6 +480,10 @@ impl<'a> LiftProblem<'a> {
             foot_clearance_m: [
                 resting_foot_clearance(model, &obstacles, &load, &container, &initial),
                 resting_foot_clearance(model, &obstacles, &load, &container, &final_),
+            ],
+            resting_gap_m: [
+                resting_gap(model, &load, &container, &surfaces_copy, true, &initial),
+                resting_gap(model, &load, &container, &surfaces_copy, false, &final_),
             ],
             obstacles,
             held_pitch: Vec::new(),
@@ -943,7 +993,9 @@ impl<'a> LiftProblem<'a> {
                 Some(false) => t >= t_end - window,
                 None => false,
             };
-            let clearance = if resting {
+            let clearance = if resting && st.hold_resting_height {
+                self.resting_gap_m[usize::from(t > 0.5 * t_end)] - RESTING_CONTACT_TOLERANCE_M
+            } else if resting {
                 -RESTING_CONTACT_TOLERANCE_M
             } else {
                 st.clearance_m

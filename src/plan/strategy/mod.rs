@@ -4,6 +4,8 @@
 //! 3. the search: the DP solver's over postures, or the SQP's from each guess in turn,
 //!    geometry first, coarse to fine for many frames, with its limits held between the frames
 //!    ([`crate::plan::continuous_time`], [`crate::plan::two_phase`]);
+//!    a solved motion whose box sinks back onto the surface it rests on is held at its
+//!    resting height ([`resting`]);
 //! 4. the plan, and its diagnosis where it did not solve ([`assemble`]);
 //! 5. where the upright postures cannot make the lift, the least-effort posture in place of
 //!    the one the failure implicates ([`fallback`]).
@@ -12,6 +14,7 @@ pub(crate) mod assemble;
 pub(crate) mod end_postures;
 pub(crate) mod fallback;
 pub(crate) mod guesses;
+pub(crate) mod resting;
 
 use std::time::Instant;
 
@@ -183,8 +186,8 @@ pub(crate) fn plan_with_preference(
             Some(solve_dp(&problem, &starts, &key_frames, &options.dp)?)
         }
     };
-    let (result, start, sqp_iterations, check_times) = match &dp_run {
-        Some(dp) => (dp.to_sqp_result(), None, None, Vec::new()),
+    let (result, start, sqp_iterations, check_times, strict) = match &dp_run {
+        Some(dp) => (dp.to_sqp_result(), None, None, Vec::new(), false),
         None => {
             let variant = |frames: usize, phase: Phase, times: &[f64]| {
                 problem_with(
@@ -209,8 +212,37 @@ pub(crate) fn plan_with_preference(
                 &mut guess,
                 &options.sqp,
             )?;
-            (r, Some(x0), Some(total), times)
+            let resting = ProblemSettings {
+                hold_resting_height: true,
+                ..options.problem.clone()
+            };
+            let strict =
+                |times: &[f64]| problem_with(task.frames, resting.clone()).with_check_times(times);
+            let fine_strict = checked_frames(task.frames).map(|n| problem_with(n, resting.clone()));
+            match resting::hold_resting_height(
+                &strict,
+                fine_strict.as_ref(),
+                task.frames,
+                &r,
+                &times,
+                &options.sqp,
+            )? {
+                Some((r2, times2, n2)) => (r2, Some(x0), Some(total + n2), times2, true),
+                None => (r, Some(x0), Some(total), times, false),
+            }
         }
+    };
+    let (problem, fine) = if strict {
+        let resting = ProblemSettings {
+            hold_resting_height: true,
+            ..options.problem.clone()
+        };
+        (
+            problem_with(task.frames, resting.clone()),
+            checked_frames(task.frames).map(|n| problem_with(n, resting.clone())),
+        )
+    } else {
+        (problem, fine)
     };
     let problem = if check_times.is_empty() {
         problem
