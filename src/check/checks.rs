@@ -47,7 +47,10 @@ pub fn check_plan(
     // A measured motion's foot is held flat by the residual actuator, whose torque the
     // balance checks judge (see `balance`).
     let xml = task_mjcf_with(&sim_task, plan.measured_motion)?;
-    let playback = PlaybackOptions::for_model(&model);
+    let playback = PlaybackOptions {
+        ankle_from_floor: !plan.measured_motion,
+        ..PlaybackOptions::for_model(&model)
+    };
     let (smp, mut tr) = samples::sample(plan, &xml, &playback, tol)?;
     if plan.box_contact_s.is_some() {
         // A measured box resting on (or sliding along) its surface is carried partly by it,

@@ -115,6 +115,11 @@ pub struct PlaybackOptions {
     pub gains: PdGains,
     /// Contacts simulated.
     pub contacts: ContactSet,
+    /// Whether the tracking PD holds the ankle's angle from the floor (the ankle's plus the
+    /// free foot's pitch; default true), rather than from the foot. A measured motion's check
+    /// holds the foot flat by the root residual instead ([`crate::export::MjcfOptions::root_residual`]),
+    /// and its tolerances were derived with the ankle held to the foot.
+    pub ankle_from_floor: bool,
 }
 
 impl PlaybackOptions {
@@ -125,6 +130,7 @@ impl PlaybackOptions {
             drift_limit_rad: 5f64.to_radians(),
             gains: PdGains::weak(model),
             contacts: ContactSet::All,
+            ankle_from_floor: true,
         }
     }
 }
@@ -348,6 +354,7 @@ pub fn simulate_mjcf(plan: &PlanInput, xml: &str, options: &PlaybackOptions) -> 
         &track,
         duration_s,
         None,
+        options.ankle_from_floor,
         Some(options.drift_limit_rad),
         None,
     );
@@ -376,6 +383,7 @@ pub fn simulate_mjcf(plan: &PlanInput, xml: &str, options: &PlaybackOptions) -> 
         &track,
         duration_s,
         Some(&options.gains),
+        options.ankle_from_floor,
         None,
         None,
     );
@@ -409,6 +417,7 @@ pub fn track_mjcf_observed(
         &track,
         plan.duration_s(),
         Some(&options.gains),
+        options.ankle_from_floor,
         None,
         Some(observer),
     );
@@ -510,6 +519,7 @@ fn run(
     track: &PlanTrack,
     duration_s: f64,
     gains: Option<&PdGains>,
+    ankle_from_floor: bool,
     stop_at_drift: Option<f64>,
     mut observer: Option<Observer>,
 ) -> Pass {
@@ -530,7 +540,11 @@ fn run(
         let tau_feedback: [f64; JOINT_COUNT] = match gains {
             Some(g) => {
                 let qd_plan = track.qd(t);
-                let (q_fb, qd_fb) = world_shank(e, q, qd);
+                let (q_fb, qd_fb) = if ankle_from_floor {
+                    world_shank(e, q, qd)
+                } else {
+                    (q, qd)
+                };
                 std::array::from_fn(|j| {
                     g.kp[j] * (q_plan[j] - q_fb[j]) + g.kd[j] * (qd_plan[j] - qd_fb[j])
                 })
