@@ -137,18 +137,7 @@ fn a_light_box_held_on_straight_arms_is_tracked_without_chatter() {
             "shoulder": 66.82, "elbow": 7.41},
             "final_deg": {"ankle": 10.43, "knee": 7.93, "hip": -3.97, "shoulder": 54.99,
             "elbow": 9.36}}}"#;
-    let task: Task = serde_json::from_str(json).unwrap();
-    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
-    assert!(plan.is_solved(), "{:?}", plan.status_detail);
-    let dir = temp_dir("chatter");
-    write_plan(&plan, &dir).unwrap();
-    let input = read_plan(&dir.join("plan.json")).unwrap();
-    let report = liftsim::check::check_plan(
-        &input,
-        &liftsim::check::Tolerances::default(),
-        &liftsim::check::CheckOptions::default(),
-    )
-    .unwrap();
+    let (_, report) = planned_and_checked(json, "chatter");
     assert!(report.pass(), "{}", report.table());
     let share = report
         .checks
@@ -174,18 +163,7 @@ fn a_long_free_style_lift_to_a_waist_high_table_tracks_with_little_feedback() {
         "container": {"length_m": 0.40, "width_m": 0.30, "height_m": 0.25, "mass_kg": 5.0},
         "origin": {"surface_height_m": 0.0, "distance_m": 0.5},
         "destination": {"surface_height_m": 0.95, "distance_m": 0.65}}"#;
-    let task: Task = serde_json::from_str(json).unwrap();
-    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
-    assert!(plan.is_solved(), "{:?}", plan.status_detail);
-    let dir = temp_dir("waist");
-    write_plan(&plan, &dir).unwrap();
-    let input = read_plan(&dir.join("plan.json")).unwrap();
-    let report = liftsim::check::check_plan(
-        &input,
-        &liftsim::check::Tolerances::default(),
-        &liftsim::check::CheckOptions::default(),
-    )
-    .unwrap();
+    let (_, report) = planned_and_checked(json, "waist");
     assert!(report.pass(), "{}", report.table());
     let value = |name: &str| {
         report
@@ -226,12 +204,7 @@ fn the_box_does_not_sink_back_onto_the_floor_it_has_left() {
             "grip": "top_edges"},
         "origin": {"surface_height_m": 0.0, "distance_m": 0.38},
         "destination": {"surface_height_m": 1.2, "distance_m": 0.75}}"#;
-    let task: Task = serde_json::from_str(json).unwrap();
-    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
-    assert!(plan.is_solved(), "{:?}", plan.status_detail);
-    let dir = temp_dir("resting");
-    write_plan(&plan, &dir).unwrap();
-    let input = read_plan(&dir.join("plan.json")).unwrap();
+    let (dir, report) = planned_and_checked(json, "resting");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
     let z: Vec<(f64, f64)> = json["frames"]
@@ -253,11 +226,23 @@ fn the_box_does_not_sink_back_onto_the_floor_it_has_left() {
             1e3 * (z0 - zk)
         );
     }
+    assert!(report.pass(), "{}", report.table());
+}
+
+/// Plans the task `json` (it must solve), writes its plan to a temporary folder named by `tag`,
+/// reads it back and checks it with the default tolerances: the folder and the report.
+fn planned_and_checked(json: &str, tag: &str) -> (PathBuf, liftsim::check::CheckReport) {
+    let task: Task = serde_json::from_str(json).unwrap();
+    let plan = plan_task(&task, &PlanOptions::default()).unwrap();
+    assert!(plan.is_solved(), "{:?}", plan.status_detail);
+    let dir = temp_dir(tag);
+    write_plan(&plan, &dir).unwrap();
+    let input = read_plan(&dir.join("plan.json")).unwrap();
     let report = liftsim::check::check_plan(
         &input,
         &liftsim::check::Tolerances::default(),
         &liftsim::check::CheckOptions::default(),
     )
     .unwrap();
-    assert!(report.pass(), "{}", report.table());
+    (dir, report)
 }

@@ -259,10 +259,11 @@ fn clearance_words(
     duration_s: Option<f64>,
 ) -> String {
     let short = need - gap;
+    // The floor rests the box at the lift-off or the set-down: which one, from the time.
+    let at_start = other.starts_with("origin")
+        || (!other.starts_with("destination") && duration_s.is_some_and(|d| t < 0.5 * d));
     if need < 0.0 {
         let mm = |m: f64| format!("{:.1} mm", 1000.0 * m);
-        let at_start = other.starts_with("origin")
-            || (!other.starts_with("destination") && duration_s.is_some_and(|d| t < 0.5 * d));
         let (moment, posture) = if at_start {
             ("lifted off", "start")
         } else {
@@ -282,8 +283,6 @@ fn clearance_words(
     // surface by the start or end posture may not sink back below that height (less 1 mm).
     let carried = crate::plan::problem::ProblemSettings::default().clearance_m;
     if gap >= 0.0 && need < carried - 1e-6 {
-        let at_start = other.starts_with("origin")
-            || (!other.starts_with("destination") && duration_s.is_some_and(|d| t < 0.5 * d));
         let (moment, posture) = if at_start {
             ("after it is lifted off", "start")
         } else {

@@ -70,7 +70,8 @@ pub struct ProblemSettings {
     /// Share of T at the start and at the end during which the container may touch the surface
     /// it rests on (lift-off and set-down; default 0.1).
     pub contact_window_fraction: f64,
-    /// Margin kept between the balance point and the heel or toe [m] (default 0.02).
+    /// Margin kept between the balance point and the heel or toe [m] (default 0.025: the
+    /// check's 0.015 plus room for the realized centre of pressure's lag).
     pub balance_margin_m: f64,
     /// Balance criterion (default centre of pressure).
     pub balance: BalanceCriterion,
