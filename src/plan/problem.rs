@@ -447,7 +447,10 @@ impl<'a> LiftProblem<'a> {
         surfaces: Vec<Surface>,
         settings: ProblemSettings,
     ) -> LiftProblem<'a> {
-        let surfaces_copy = surfaces.clone();
+        let resting_gap_m = [
+            resting_gap(model, &load, &container, &surfaces, true, &initial),
+            resting_gap(model, &load, &container, &surfaces, false, &final_),
+        ];
         let times = frame_times(basis.duration_s(), frames);
         let dt = basis.duration_s() / (frames - 1) as f64;
         let weights = (0..frames)
@@ -482,10 +485,7 @@ impl<'a> LiftProblem<'a> {
                 resting_foot_clearance(model, &obstacles, &load, &container, &initial),
                 resting_foot_clearance(model, &obstacles, &load, &container, &final_),
             ],
-            resting_gap_m: [
-                resting_gap(model, &load, &container, &surfaces_copy, true, &initial),
-                resting_gap(model, &load, &container, &surfaces_copy, false, &final_),
-            ],
+            resting_gap_m,
             obstacles,
             held_pitch: Vec::new(),
         };

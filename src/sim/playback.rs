@@ -32,9 +32,8 @@
 //! |q_sim - q_plan| exceeds 5 degrees. (b) Tracking: planned torques plus a weak joint-space PD
 //! on (q_plan(t), qd_plan(t)) with the gains of [`PdGains::weak`], the ankle's angle measured
 //! from the floor (the ankle's plus the free foot's pitch, as the plan's flat foot has it); per
-//! joint the RMS and
-//! largest angle error (and when), and the feedback share (RMS feedback torque / RMS planned
-//! torque). Controls are clamped to the motors' ranges (the joints' peak strengths), and the
+//! joint the RMS and largest angle error (and when), and the feedback share (RMS feedback
+//! torque / RMS planned torque). Controls are clamped to the motors' ranges (the joints' peak strengths), and the
 //! applied, clamped value is what is recorded.
 
 use std::fmt::Write as _;

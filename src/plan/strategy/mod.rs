@@ -186,6 +186,12 @@ pub(crate) fn plan_with_preference(
             Some(solve_dp(&problem, &starts, &key_frames, &options.dp)?)
         }
     };
+    // The problem with the box held at its resting height in the windows (3b), at any frames.
+    let resting = ProblemSettings {
+        hold_resting_height: true,
+        ..options.problem.clone()
+    };
+    let strict_with = |frames: usize| problem_with(frames, resting.clone());
     let (result, start, sqp_iterations, check_times, strict) = match &dp_run {
         Some(dp) => (dp.to_sqp_result(), None, None, Vec::new(), false),
         None => {
@@ -212,16 +218,11 @@ pub(crate) fn plan_with_preference(
                 &mut guess,
                 &options.sqp,
             )?;
-            let resting = ProblemSettings {
-                hold_resting_height: true,
-                ..options.problem.clone()
-            };
-            let strict =
-                |times: &[f64]| problem_with(task.frames, resting.clone()).with_check_times(times);
-            let fine_strict = checked_frames(task.frames).map(|n| problem_with(n, resting.clone()));
+            let strict = |times: &[f64]| strict_with(task.frames).with_check_times(times);
+            let fine_strict = || checked_frames(task.frames).map(strict_with);
             match resting::hold_resting_height(
                 &strict,
-                fine_strict.as_ref(),
+                &fine_strict,
                 task.frames,
                 &r,
                 &times,
@@ -233,13 +234,9 @@ pub(crate) fn plan_with_preference(
         }
     };
     let (problem, fine) = if strict {
-        let resting = ProblemSettings {
-            hold_resting_height: true,
-            ..options.problem.clone()
-        };
         (
-            problem_with(task.frames, resting.clone()),
-            checked_frames(task.frames).map(|n| problem_with(n, resting.clone())),
+            strict_with(task.frames),
+            checked_frames(task.frames).map(strict_with),
         )
     } else {
         (problem, fine)

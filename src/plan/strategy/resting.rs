@@ -18,13 +18,15 @@ use crate::plan::continuous_time::hold_between_frames;
 use crate::plan::problem::LiftProblem;
 use crate::plan::sqp::{solve_sqp, NonlinearProgram, SqpResult, SqpSettings, SqpStatus};
 
-/// The motion `solved` (on `with_times(held)` without the held resting height) held at its
-/// resting height: `None` where it keeps that height already, did not solve, or cannot be
-/// held there (the motion found is then kept as it is); otherwise the outcome on
-/// `strict(times)` with its times between the frames [s] and its SQP iterations.
+/// The motion `solved` (on the task's problem with the times `held` [s], without the held
+/// resting height) held at its resting height: `None` where it keeps that height already, did
+/// not solve, or cannot be held there (the motion found is then kept as it is); otherwise the
+/// outcome on `strict(times)` with its times between the frames [s] and its SQP iterations.
+/// `fine_strict()` makes the strict problem at the samples of the check between frames
+/// (`None`: not checked); it is built only for a motion solved again.
 pub(crate) fn hold_resting_height<'a>(
     strict: &dyn Fn(&[f64]) -> LiftProblem<'a>,
-    fine_strict: Option<&LiftProblem>,
+    fine_strict: &dyn Fn() -> Option<LiftProblem<'a>>,
     frames: usize,
     solved: &SqpResult,
     held: &[f64],
@@ -47,9 +49,9 @@ pub(crate) fn hold_resting_height<'a>(
         return Ok(None);
     }
     let mut iterations = r.iterations;
-    let (r, times) = match fine_strict {
+    let (r, times) = match fine_strict() {
         Some(fine) => {
-            let h = hold_between_frames(strict, fine, frames, held.to_vec(), r, settings)?;
+            let h = hold_between_frames(strict, &fine, frames, held.to_vec(), r, settings)?;
             iterations += h.iterations;
             (h.result, h.check_times)
         }
